@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(bounds_check VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FBV_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(FBV_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+
+# Interval soundness depends on IEEE semantics: refuse flags that break them (toolchain.md section 4).
+foreach(flags_var CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_DEBUG CMAKE_CXX_FLAGS_RELWITHDEBINFO)
+  if("${${flags_var}}" MATCHES "-ffast-math|-Ofast|-funsafe-math-optimizations|-ffinite-math-only")
+    message(FATAL_ERROR "${flags_var} contains '${CMAKE_MATCH_0}', which breaks outward rounding of "
+                        "the interval arithmetic. Remove it.")
+  endif()
+endforeach()
+
+# All third-party dependencies, in one place (Debian packages listed in scripts/deps.txt).
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.2 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(TBB REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(FBV_MPFR REQUIRED IMPORTED_TARGET mpfr)  # PkgConfig::FBV_MPFR (prefix avoids CGAL's FindMPFR)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL REQUIRED)
+if(FBV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(FBV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Git commit for provenance in reports.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE FBV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FBV_GIT_COMMIT)
+  set(FBV_GIT_COMMIT "unknown")
+endif()
+
+# Dependency order: bounds <- clf <- verify <- reports <- cli.
+add_subdirectory(bounds)
+add_subdirectory(clf)
+add_subdirectory(verify)
+add_subdirectory(reports)
+add_subdirectory(cli)
+
+if(FBV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FBV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# fbv_clf: see README.md for what lives here.

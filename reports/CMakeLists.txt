@@ -1,0 +1,1 @@
+# fbv_reports: see README.md for what lives here.

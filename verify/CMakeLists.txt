@@ -1,0 +1,1 @@
+# fbv_verify: see README.md for what lives here.
