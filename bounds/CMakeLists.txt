@@ -1,12 +1,12 @@
-add_library(fbv_bounds
-  interval.cc
-  problem.cc
-)
+# fbv_bounds: interval scalar, autodiff, Problem interface, branch and bound, quantities, Table 1.
+file(GLOB fbv_bounds_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(fbv_bounds ${fbv_bounds_sources})
 add_library(fbv::bounds ALIAS fbv_bounds)
 target_include_directories(fbv_bounds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fbv_bounds PUBLIC Eigen3::Eigen Boost::headers TBB::tbb Threads::Threads)
-# Outward rounding must survive optimisation (toolchain.md section 4); no FMA contraction so that
+# Outward rounding must survive optimisation (toolchain.md section 4); no FMA contraction, so that
 # results are the same on every x86-64 machine.
 target_compile_options(fbv_bounds PUBLIC
   $<$<CXX_COMPILER_ID:GNU,Clang>:-frounding-math -ffp-contract=off>)
-target_compile_definitions(fbv_bounds PUBLIC FBV_VERSION="${PROJECT_VERSION}" FBV_GIT_COMMIT="${FBV_GIT_COMMIT}")
+target_compile_definitions(fbv_bounds PUBLIC
+  FBV_VERSION="${PROJECT_VERSION}" FBV_GIT_COMMIT="${FBV_GIT_COMMIT}")

@@ -1,16 +1,28 @@
 include(GoogleTest)
-# fbv_add_test(NAME SOURCES a.cc ... DEPS fbv::x ...): one gtest executable per unit.
-function(fbv_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE FBV_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-                                             FBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
-endfunction()
-file(GLOB fbv_test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(d bounds clf verify reports cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
-    add_subdirectory(${d})
-  endif()
+# Every tests/<folder>/<unit>_test.cc is one gtest executable, linked with the library of its folder
+# (and everything below it) plus MPFR for high-precision oracles. A test whose name contains
+# "_slow_" gets the label "slow".
+set(fbv_dep_bounds fbv::bounds)
+set(fbv_dep_clf fbv::clf)
+set(fbv_dep_verify fbv::verify)
+set(fbv_dep_reports fbv::reports)
+set(fbv_dep_cli fbv::reports)
+foreach(folder bounds clf verify reports cli)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+    target_link_libraries(${name} PRIVATE ${fbv_dep_${folder}} PkgConfig::FBV_MPFR
+                                          GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      FBV_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+      FBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      FBV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    set(labels "")
+    if(name MATCHES "_slow_")
+      set(labels slow)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
+  endforeach()
 endforeach()

@@ -1,0 +1,1 @@
+// Placeholder translation unit until the first unit of fbv_clf lands.
