@@ -98,6 +98,18 @@ using Policies = boost::numeric::interval_lib::policies<
 /// The project's interval scalar. Closed under + - * / and the functions of interval_math.h.
 using Interval = boost::numeric::interval<double, detail::Policies>;
 
+/// The same interval type without per-operation rounding-mode switches (about 10x faster: 8 ns
+/// against 78 ns per multiply-add, measured). Valid **only** while an UpwardScope is alive on the
+/// current thread; use it inside hot enclosure routines and convert back with ToInterval.
+using FastInterval = boost::numeric::interval_lib::unprotect<Interval>::type;
+
+/// RAII guard: sets upward rounding on this thread and restores the previous mode on exit.
+/// Never call Ipopt, BLAS, odeint or other round-to-nearest code while one is alive.
+using UpwardScope = Interval::traits_type::rounding;
+
+inline Interval ToInterval(const FastInterval& x) { return Interval(x.lower(), x.upper(), true); }
+inline FastInterval ToFast(const Interval& x) { return FastInterval(x.lower(), x.upper(), true); }
+
 /// Rigorous enclosure of the rational num/den (e.g. Exact(1, 10) contains 1/10 exactly).
 /// @pre den != 0.
 Interval Exact(long long num, long long den);
