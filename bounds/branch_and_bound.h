@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// Rigorous branch and bound: enclosures [lo, hi] of sup f and inf f over a region of R^d (a box,
+/// or a ball / annulus in the leading coordinates times a box in the others).
+///
+/// Soundness: the region is covered by boxes; a box is dropped only when an outward-rounded test
+/// shows that it misses the region, or when its upper bound is below a value attained at a point
+/// certainly inside the region. `hi` is the largest upper bound of the remaining boxes, `lo` the
+/// best value attained (lower end of the interval value at a point checked to lie in the region).
+/// Both are rigorous whatever the stop reason; only the gap depends on the budget.
+///
+/// Forms: the natural enclosure supplied by the caller, intersected with a mean-value (centred)
+/// form f(c) + <g_c, x - c> + <G(X) - g_c, X - c> when a gradient enclosure G is supplied. The
+/// linear part is maximised over the box *and* over the ball / the half-space that contains the
+/// box's part of the annulus, so that boxes crossing the boundary sphere get a second-order bound
+/// (no first-order overshoot from box corners outside the ball). For Clarke-differentiable f
+/// (min-type CLFs), G must enclose the Clarke gradients over the box (Lebourg's mean-value theorem).
+///
+/// Parallel: each round pops a batch of the best boxes, bisects them and evaluates the children on
+/// all cores (oneTBB). The callbacks must be thread-safe (bounds::Problem is, for const calls).
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "bounds/problem.h"
+
+namespace fbv::bounds {
+
+/// The search region: `box`, intersected with {inner <= |x_{0..ball_dims-1}| <= outer} unless
+/// kind is kBox. Radii in the units of those coordinates ([x]).
+struct Region {
+  enum class Kind { kBox, kBall, kAnnulus };
+  Kind kind = Kind::kBox;
+  IVec box;
+  int ball_dims = 0;
+  double inner = 0.0;
+  double outer = 0.0;
+
+  /// {|x| <= R} in R^n, times `extra` (e.g. the input box U) in the trailing coordinates.
+  static Region Ball(int n, double R, const std::vector<Interval>& extra = {});
+  /// {inner <= |x| <= outer} in R^n, times `extra`.
+  static Region Annulus(int n, double inner, double outer, const std::vector<Interval>& extra = {});
+  /// A plain box.
+  static Region Box(const IVec& box);
+
+  /// False when an outward-rounded test proves that `b` misses the region.
+  bool PossiblyMeets(const IVec& b) const;
+  /// True when the point is certainly in the region (outward-rounded test).
+  bool CertainlyContains(const Vec& p) const;
+  /// Validates radii and dimensions; a message for bad input, nullopt when fine.
+  std::optional<std::string> Validate() const;
+};
+
+/// What branch and bound needs of the function f.
+struct Objective {
+  /// Enclosure of {f(x) : x in box} (natural form). Required. NaN/empty is allowed and makes the
+  /// enclosure unbounded on that box.
+  std::function<Interval(const IVec&)> enclose;
+  /// Optional: enclosure of the (Clarke) gradient of f over the box, one entry per coordinate.
+  std::function<IVec(const IVec&)> gradient;
+  /// Optional: rigorous enclosure of f at a point (default: enclose of the point box).
+  std::function<Interval(const Vec&)> at_point;
+};
+
+/// Budgets and tolerances. Defaults suit quick runs; callers pass their own.
+struct BnbOptions {
+  double abs_tol = 1e-12;     ///< stop when hi - lo <= abs_tol ...
+  double rel_tol = 1e-6;      ///< ... or hi - lo <= rel_tol * max(|lo|, |hi|)
+  long max_boxes = 2000000;   ///< box budget (boxes evaluated)
+  double max_seconds = 10.0;  ///< wall-clock budget
+  double min_width = 1e-13;   ///< boxes whose widest side is narrower are not bisected
+  int batch = 64;             ///< boxes bisected per parallel round
+  bool parallel = true;       ///< use all cores (oneTBB)
+  bool mean_value = true;     ///< use the centred form when a gradient is supplied
+  /// Decision mode. Maximize: stop as soon as sup < threshold is proved (hi < threshold) or
+  /// refuted (lo >= threshold). Minimize: inf > threshold proved, or refuted (hi <= threshold).
+  std::optional<double> threshold;
+};
+
+/// Why the search stopped.
+enum class BnbStop { kConverged, kDecided, kBoxBudget, kTimeBudget, kNotBisectable, kEmptyRegion };
+std::string ToString(BnbStop stop);
+
+/// Result of Maximize / Minimize: an enclosure of sup (or inf) of f over the region.
+struct BnbResult {
+  Interval enclosure{0.0};        ///< [lo, hi] containing the sup (inf); rigorous on both ends
+  std::optional<Vec> witness;     ///< point in the region attaining the best bound found
+  Interval witness_value{0.0};    ///< enclosure of f at the witness
+  long boxes_processed = 0;       ///< boxes evaluated
+  long max_queue = 0;             ///< largest number of boxes waiting
+  double seconds = 0.0;           ///< wall time
+  bool nan_seen = false;          ///< some enclosure was NaN/empty (the bound is then infinite)
+  BnbStop stop = BnbStop::kConverged;
+  /// True when both ends are finite numbers.
+  bool finite() const { return IsFinite(enclosure); }
+};
+
+/// Enclosure of sup_{x in region} f(x). Throws std::invalid_argument for an invalid region.
+BnbResult Maximize(const Objective& f, const Region& region, const BnbOptions& options);
+/// Enclosure of inf_{x in region} f(x). Throws std::invalid_argument for an invalid region.
+BnbResult Minimize(const Objective& f, const Region& region, const BnbOptions& options);
+
+}  // namespace fbv::bounds

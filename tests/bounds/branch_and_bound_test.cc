@@ -1,0 +1,131 @@
+// Branch and bound on functions with known extrema over balls, annuli and boxes.
+#include "bounds/branch_and_bound.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace fbv::bounds {
+namespace {
+
+Objective SquaredNorm() {
+  Objective f;
+  f.enclose = [](const IVec& b) {
+    Interval q(0.0);
+    for (int i = 0; i < b.size(); ++i) q += Square(b[i]);
+    return q;
+  };
+  f.gradient = [](const IVec& b) -> IVec { return Interval(2.0) * b; };
+  return f;
+}
+
+// f(x) = sin(3 x0) x1 + x0^2 - x2 (natural form only).
+Objective Wavy() {
+  Objective f;
+  f.enclose = [](const IVec& b) { return sin(Interval(3.0) * b[0]) * b[1] + Square(b[0]) - b[2]; };
+  return f;
+}
+
+TEST(BranchAndBoundTest, SupOfSquaredNormOverBallIsTightAtTheSphere) {
+  BnbOptions o;
+  o.rel_tol = 1e-7;
+  const BnbResult r = Maximize(SquaredNorm(), Region::Ball(2, 1.0), o);
+  EXPECT_LE(r.enclosure.lower(), 1.0);
+  EXPECT_GE(r.enclosure.upper(), 1.0);
+  EXPECT_LE(Width(r.enclosure), 1e-6);
+  std::printf("boxes %ld queue %ld seconds %g\n", r.boxes_processed, r.max_queue, r.seconds);
+  ASSERT_TRUE(r.witness.has_value());
+  EXPECT_LE(r.witness->norm(), 1.0 + 1e-15);
+  EXPECT_GT(r.boxes_processed, 0);
+  EXPECT_GT(r.max_queue, 0);
+}
+
+TEST(BranchAndBoundTest, InfOfSquaredNormOverAnnulusIsTightAtTheInnerSphere) {
+  BnbOptions o;
+  o.rel_tol = 1e-8;
+  o.rel_tol = 1e-6;
+  const BnbResult r = Minimize(SquaredNorm(), Region::Annulus(2, 0.3, 2.0), o);
+  EXPECT_LE(r.enclosure.lower(), 0.09);
+  EXPECT_GE(r.enclosure.upper(), 0.09);
+  EXPECT_LE(Width(r.enclosure), 1e-6 * 0.09);
+  ASSERT_TRUE(r.witness.has_value());
+  EXPECT_GE(r.witness->norm(), 0.3 - 1e-15);
+}
+
+TEST(BranchAndBoundTest, DecisionModeStopsEarly) {
+  BnbOptions o;
+  o.threshold = 1.01;  // sup |x|^2 over B_1 is 1 < 1.01
+  const BnbResult proved = Maximize(SquaredNorm(), Region::Ball(2, 1.0), o);
+  EXPECT_EQ(proved.stop, BnbStop::kDecided);
+  EXPECT_LT(proved.enclosure.upper(), 1.01);
+  o.threshold = 0.99;
+  const BnbResult refuted = Maximize(SquaredNorm(), Region::Ball(2, 1.0), o);
+  EXPECT_EQ(refuted.stop, BnbStop::kDecided);
+  EXPECT_GE(refuted.enclosure.lower(), 0.99);
+}
+
+TEST(BranchAndBoundTest, BudgetStopStillGivesAValidEnclosure) {
+  BnbOptions o;
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.max_boxes = 200;
+  const BnbResult r = Maximize(Wavy(), Region::Ball(3, 1.5), o);
+  EXPECT_EQ(r.stop, BnbStop::kBoxBudget);
+  // Every sampled value lies below hi; hi is above a dense sample's maximum.
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u01;
+  double best = -1e300;
+  for (int k = 0; k < 100000; ++k) {
+    Vec x(3);
+    for (int i = 0; i < 3; ++i) x[i] = n01(gen);
+    x *= 1.5 * std::cbrt(u01(gen)) / x.norm();
+    best = std::max(best, std::sin(3 * x[0]) * x[1] + x[0] * x[0] - x[2]);
+  }
+  EXPECT_GE(r.enclosure.upper(), best);
+  EXPECT_LE(r.enclosure.lower(), r.enclosure.upper());
+}
+
+TEST(BranchAndBoundTest, EmptyRegionIsReported) {
+  IVec b(2);
+  b << Interval(2.0, 3.0), Interval(2.0, 3.0);
+  Region reg = Region::Ball(2, 1.0);
+  reg.box = b;
+  const BnbResult r = Maximize(SquaredNorm(), reg, BnbOptions{});
+  EXPECT_EQ(r.stop, BnbStop::kEmptyRegion);
+  EXPECT_TRUE(IsEmpty(r.enclosure));
+}
+
+TEST(BranchAndBoundTest, NanNeverGivesAFiniteEnclosure) {
+  Objective f;
+  f.enclose = [](const IVec& b) {
+    return b[0].upper() > 0.5 ? Interval::empty() : Square(b[0]);
+  };
+  BnbOptions o;
+  o.max_boxes = 500;
+  const BnbResult r = Maximize(f, Region::Ball(1, 1.0), o);
+  EXPECT_TRUE(r.nan_seen);
+  EXPECT_FALSE(r.finite());
+}
+
+TEST(BranchAndBoundTest, BallTimesInputBox) {
+  // sup over |x| <= 1, u in [-1,1] of x0 + 2u: 1 + 2 = 3, attained at x = (1,0), u = 1.
+  Objective f;
+  f.enclose = [](const IVec& b) { return b[0] + Interval(2.0) * b[2]; };
+  BnbOptions o;
+  o.rel_tol = 1e-9;
+  const BnbResult r = Maximize(f, Region::Ball(2, 1.0, {Interval(-1.0, 1.0)}), o);
+  EXPECT_LE(r.enclosure.lower(), 3.0);
+  EXPECT_GE(r.enclosure.upper(), 3.0);
+  EXPECT_LE(Width(r.enclosure), 1e-8);
+}
+
+TEST(BranchAndBoundTest, InvalidRegionThrows) {
+  Region reg = Region::Annulus(2, 2.0, 1.0);
+  EXPECT_THROW(Maximize(SquaredNorm(), reg, BnbOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fbv::bounds
