@@ -5,18 +5,36 @@
 ///    Boost policy that toolchain.md section 4 measured correct under g++ -O2/-O3 with
 ///    -frounding-math (a PUBLIC compile option of fbv_bounds);
 ///  - transcendental functions evaluated by glibc in round-to-nearest and widened outward by
-///    kTranscUlps ulps with nextafter, then clamped to the function's range (glibc ignores the
-///    rounding mode for sin, cos, tan and atan, so Boost's own policies are not rigorous);
+///    kTranscUlps ulps with nextafter (kTranscUlps + 1 for the hyperbolic family, for which the
+///    glibc manual lists errors up to 2 ulps), then clamped to the function's range (glibc ignores
+///    the rounding mode for sin, cos, tan and atan, so Boost's own policies are not rigorous).
+///    This is empirical evidence, not a proof: glibc's error bounds are measured, not proven;
+///    tests/bounds/interval_mpfr_test.cc checks it against MPFR on random boxes;
 ///  - `checking_base` checking: NaN is an empty interval with NaN ends and propagates through
 ///    every operation (Boost's default `checking_strict` turns [1,2] * NaN into [0,0]).
 ///
-/// Empty / unbounded behaviour: an empty interval has NaN endpoints; `IsFinite` is false for it
-/// and for any interval with an infinite end. Division by an interval containing 0 gives an
-/// unbounded or empty result, never a finite wrong one. Code that certifies must test
-/// `IsFinite` (never a negated comparison, see toolchain.md section 4).
+/// Supported functions (Interval and FastInterval): + - * /, sqrt, Square (square), pow(x, int),
+/// exp, log, sin, cos, tan, atan, tanh, sinh, cosh, asin, acos, asinh, acosh, atanh, abs, min,
+/// max. Use ADL (`using std::sin; sin(x)`).
+///
+/// Empty / unbounded behaviour, per operation:
+///  - an empty interval has NaN endpoints; every operation on it gives an empty interval;
+///  - x / y and pow(x, -n) are EMPTY whenever y (resp. x) contains 0, also when it only touches 0
+///    (this differs from Boost and IEEE 1788, where [1,2] / [0,1] = [1, inf]): an expression that
+///    is undefined somewhere on a box can never be certified on it, however it continues;
+///  - pow(x, 0) is [1, 1] for every non-empty x, [0, 0] included (IEEE 1788 pown; Boost gives empty);
+///  - sqrt and log restrict to their domain: sqrt([-1, 4]) = [0, 2], log([0, 1]) = [-inf, 0],
+///    empty when the whole interval is outside (lower end -inf for log, so never certified);
+///  - tan over an interval that reaches a pole within rounding is the whole line [-inf, inf];
+///  - overflow gives infinite ends (exp(1000) = [DBL_MAX-ish, inf]).
+/// `IsFinite` is false for empty and unbounded intervals, and every Certainly* comparison is false
+/// unless both operands are finite; every Possibly* comparison is then true. Code that certifies
+/// must use Certainly* (never a negated comparison, see toolchain.md section 4). Do not combine
+/// results with boost::numeric::hull, which drops an empty (NaN) operand: use Hull below.
 
 #include <boost/numeric/interval.hpp>
 
+#include <algorithm>
 #include <cfenv>
 #include <cmath>
 #include <limits>
@@ -32,14 +50,18 @@ namespace detail {
 /// Rounding policy: Boost's upward-mode arithmetic plus widened glibc transcendentals.
 /// All members are called with the FPU in upward mode (Boost's save_state sets it).
 struct RoundedMath : boost::numeric::interval_lib::rounded_arith_opp<double> {
+  template <int kUlps = kTranscUlps>
   static double WidenDown(double r) {
-    for (int i = 0; i < kTranscUlps; ++i) r = std::nextafter(r, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < kUlps; ++i) r = std::nextafter(r, -std::numeric_limits<double>::infinity());
     return r;
   }
+  template <int kUlps = kTranscUlps>
   static double WidenUp(double r) {
-    for (int i = 0; i < kTranscUlps; ++i) r = std::nextafter(r, std::numeric_limits<double>::infinity());
+    for (int i = 0; i < kUlps; ++i) r = std::nextafter(r, std::numeric_limits<double>::infinity());
     return r;
   }
+  /// Widening for functions whose glibc error bound is 2 ulps (sinh, cosh, tanh, asinh, acosh, atanh).
+  static constexpr int kHyperbolicUlps = kTranscUlps + 1;
   /// Evaluates fn(x) in round-to-nearest (glibc's error bounds are stated for it), then restores
   /// upward mode. The volatile keeps the compiler from folding or moving the call.
   template <typename Fn>
@@ -56,22 +78,35 @@ struct RoundedMath : boost::numeric::interval_lib::rounded_arith_opp<double> {
   }
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
+  static constexpr double kPiHalfUp = 1.5707963267948968;  // next double above pi/2
+  static constexpr double kPiUp = 3.1415926535897936;       // next double above pi
+
   double exp_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::exp(a); }, x)), 0.0, kInf); }
-  double exp_up(double x) { return WidenUp(Nearest([](double a) { return std::exp(a); }, x)); }
+  double exp_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::exp(a); }, x)), 0.0, kInf); }
   double log_down(double x) { return WidenDown(Nearest([](double a) { return std::log(a); }, x)); }
   double log_up(double x) { return WidenUp(Nearest([](double a) { return std::log(a); }, x)); }
   double cos_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::cos(a); }, x)), -1.0, 1.0); }
   double cos_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::cos(a); }, x)), -1.0, 1.0); }
   double tan_down(double x) { return WidenDown(Nearest([](double a) { return std::tan(a); }, x)); }
   double tan_up(double x) { return WidenUp(Nearest([](double a) { return std::tan(a); }, x)); }
-  double atan_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::atan(a); }, x)), -2.0, 2.0); }
-  double atan_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::atan(a); }, x)), -2.0, 2.0); }
-  double tanh_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
-  double tanh_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
-  double sinh_down(double x) { return WidenDown(Nearest([](double a) { return std::sinh(a); }, x)); }
-  double sinh_up(double x) { return WidenUp(Nearest([](double a) { return std::sinh(a); }, x)); }
-  double cosh_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf); }
-  double cosh_up(double x) { return WidenUp(Nearest([](double a) { return std::cosh(a); }, x)); }
+  double atan_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::atan(a); }, x)), -kPiHalfUp, kPiHalfUp); }
+  double atan_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::atan(a); }, x)), -kPiHalfUp, kPiHalfUp); }
+  double asin_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::asin(a); }, x)), -kPiHalfUp, kPiHalfUp); }
+  double asin_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::asin(a); }, x)), -kPiHalfUp, kPiHalfUp); }
+  double acos_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::acos(a); }, x)), 0.0, kPiUp); }
+  double acos_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::acos(a); }, x)), 0.0, kPiUp); }
+  double tanh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
+  double tanh_up(double x) { return Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
+  double sinh_down(double x) { return WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)); }
+  double sinh_up(double x) { return WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)); }
+  double cosh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf); }
+  double cosh_up(double x) { return Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf); }
+  double asinh_down(double x) { return WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::asinh(a); }, x)); }
+  double asinh_up(double x) { return WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::asinh(a); }, x)); }
+  double acosh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::acosh(a); }, x)), 0.0, kInf); }
+  double acosh_up(double x) { return Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::acosh(a); }, x)), 0.0, kInf); }
+  double atanh_down(double x) { return WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::atanh(a); }, x)); }
+  double atanh_up(double x) { return WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::atanh(a); }, x)); }
 
   /// Hardware square root honours the rounding mode; the volatile operand stops GCC folding
   /// sqrt(<literal>) in round-to-nearest (toolchain.md section 4).
@@ -110,6 +145,43 @@ using UpwardScope = Interval::traits_type::rounding;
 inline Interval ToInterval(const FastInterval& x) { return Interval(x.lower(), x.upper(), true); }
 inline FastInterval ToFast(const Interval& x) { return FastInterval(x.lower(), x.upper(), true); }
 
+namespace detail {
+
+/// True when the divisor y may be 0 (or is empty): then a quotient by y is empty.
+template <typename I>
+bool IsEmptyEnd(const I& x) {
+  return std::isnan(x.lower()) || std::isnan(x.upper());
+}
+template <typename I>
+bool MayBeZero(const I& y) {
+  return !(y.lower() > 0.0 || y.upper() < 0.0);
+}
+
+// Division and negative powers, found by ADL and preferred to Boost's templates (non-templates
+// win overload resolution): empty whenever the divisor may be 0, see the file comment.
+inline Interval operator/(const Interval& x, const Interval& y) {
+  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<double, Policies>(x, y);
+}
+inline Interval operator/(double x, const Interval& y) {
+  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<double, Policies>(x, y);
+}
+inline FastInterval operator/(const FastInterval& x, const FastInterval& y) {
+  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<double, FastInterval::traits_type>(x, y);
+}
+inline FastInterval operator/(double x, const FastInterval& y) {
+  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<double, FastInterval::traits_type>(x, y);
+}
+inline Interval pow(const Interval& x, int n) {
+  if (n == 0) return IsEmptyEnd(x) ? Interval::empty() : Interval(1.0);
+  return n < 0 && MayBeZero(x) ? Interval::empty() : boost::numeric::pow<double, Policies>(x, n);
+}
+inline FastInterval pow(const FastInterval& x, int n) {
+  if (n == 0) return IsEmptyEnd(x) ? FastInterval::empty() : FastInterval(1.0);
+  return n < 0 && MayBeZero(x) ? FastInterval::empty() : boost::numeric::pow<double, FastInterval::traits_type>(x, n);
+}
+
+}  // namespace detail
+
 /// Rigorous enclosure of the rational num/den (e.g. Exact(1, 10) contains 1/10 exactly).
 /// @pre den != 0.
 Interval Exact(long long num, long long den);
@@ -118,22 +190,37 @@ Interval Exact(long long num, long long den);
 Interval Pi();
 
 /// True when both ends are finite numbers (false for empty, NaN or unbounded intervals).
-inline bool IsFinite(const Interval& x) {
-  return std::isfinite(x.lower()) && std::isfinite(x.upper());
-}
+inline bool IsFinite(const Interval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
+inline bool IsFinite(const FastInterval& x) { return std::isfinite(x.lower()) && std::isfinite(x.upper()); }
 /// True when an end is NaN (the interval is empty).
 inline bool IsEmpty(const Interval& x) { return std::isnan(x.lower()) || std::isnan(x.upper()); }
+inline bool IsEmpty(const FastInterval& x) { return std::isnan(x.lower()) || std::isnan(x.upper()); }
 
-/// Certain comparisons: true only when the relation holds for every pair of points.
-/// False for empty (NaN) operands.
-inline bool CertainlyLess(const Interval& a, const Interval& b) { return a.upper() < b.lower(); }
-inline bool CertainlyLessEq(const Interval& a, const Interval& b) { return a.upper() <= b.lower(); }
-inline bool CertainlyPositive(const Interval& a) { return a.lower() > 0.0; }
-inline bool CertainlyNegative(const Interval& a) { return a.upper() < 0.0; }
-/// Possible comparisons: true when the relation holds for some pair of points. True for empty
-/// (NaN) operands, so that a NaN never rules a violation out.
-inline bool PossiblyLess(const Interval& a, const Interval& b) { return !(a.lower() >= b.upper()); }
-inline bool PossiblyPositive(const Interval& a) { return !(a.upper() <= 0.0); }
+/// Certain comparisons: true only when the relation holds for every pair of points and both
+/// operands are finite (false for empty, NaN or unbounded operands).
+inline bool CertainlyLess(const Interval& a, const Interval& b) {
+  return IsFinite(a) && IsFinite(b) && a.upper() < b.lower();
+}
+inline bool CertainlyLessEq(const Interval& a, const Interval& b) {
+  return IsFinite(a) && IsFinite(b) && a.upper() <= b.lower();
+}
+inline bool CertainlyPositive(const Interval& a) { return IsFinite(a) && a.lower() > 0.0; }
+inline bool CertainlyNegative(const Interval& a) { return IsFinite(a) && a.upper() < 0.0; }
+/// Possible comparisons: true when the relation holds for some pair of points, and true for
+/// empty, NaN or unbounded operands, so that such a value never rules a violation out.
+inline bool PossiblyLess(const Interval& a, const Interval& b) { return !CertainlyLessEq(b, a); }
+inline bool PossiblyPositive(const Interval& a) { return !(IsFinite(a) && a.upper() <= 0.0); }
+
+/// Hull of two intervals that stays empty when either operand is empty (NaN), unlike
+/// boost::numeric::hull, which returns the other operand.
+inline Interval Hull(const Interval& a, const Interval& b) {
+  if (IsEmpty(a) || IsEmpty(b)) return Interval::empty();
+  return Interval(std::min(a.lower(), b.lower()), std::max(a.upper(), b.upper()), true);
+}
+inline FastInterval Hull(const FastInterval& a, const FastInterval& b) {
+  if (IsEmpty(a) || IsEmpty(b)) return FastInterval::empty();
+  return FastInterval(std::min(a.lower(), b.lower()), std::max(a.upper(), b.upper()), true);
+}
 
 /// x^2 with the tight form (lower end 0 when 0 is in x).
 inline Interval Square(const Interval& x) { return boost::numeric::square(x); }
