@@ -301,6 +301,10 @@ BnbResult Maximize(const Objective& f, const Region& region, const BnbOptions& o
       res.stop = BnbStop::kDecided;
       break;
     }
+    if (o.stop_at_point && lo >= *o.stop_at_point) {
+      res.stop = BnbStop::kDecided;
+      break;
+    }
     if (queue.empty()) {
       res.stop = finished_hi > -kInf && !Gap(lo, hi, o) ? BnbStop::kNotBisectable
                                                          : BnbStop::kConverged;
@@ -359,6 +363,7 @@ BnbResult Minimize(const Objective& f, const Region& region, const BnbOptions& o
   if (f.at_point) neg.at_point = [&f](const Vec& p) { return -f.at_point(p); };
   BnbOptions no = o;
   if (o.threshold) no.threshold = -*o.threshold;
+  if (o.stop_at_point) no.stop_at_point = -*o.stop_at_point;
   BnbResult r = Maximize(neg, region, no);
   r.enclosure = -r.enclosure;
   r.witness_value = -r.witness_value;

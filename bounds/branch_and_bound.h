@@ -76,6 +76,9 @@ struct BnbOptions {
   /// Decision mode. Maximize: stop as soon as sup < threshold is proved (hi < threshold) or
   /// refuted (lo >= threshold). Minimize: inf > threshold proved, or refuted (hi <= threshold).
   std::optional<double> threshold;
+  /// One-sided early stop. Maximize: stop once a point value >= this is attained (lo >= it).
+  /// Minimize: once a point value <= this is attained (hi <= it). Used to stop at a counterexample.
+  std::optional<double> stop_at_point;
 };
 
 /// Why the search stopped.

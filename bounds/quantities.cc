@@ -1,0 +1,499 @@
+#include "bounds/quantities.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace fbv::bounds {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+IVec PointBox(const Vec& x) {
+  IVec b(x.size());
+  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
+  return b;
+}
+
+IVec InputBox(const Problem& p) {
+  IVec u(p.m());
+  for (int j = 0; j < p.m(); ++j) u[j] = p.input_box()[j];
+  return u;
+}
+
+Interval HullOf(double lo, double hi) {
+  if (std::isnan(lo) || std::isnan(hi) || lo > hi) return Interval::empty();
+  return Interval(lo, hi, true);
+}
+
+/// Hull of the gradient boxes of the pieces that can be active (encloses the Clarke gradient).
+IVec GradientHull(const Problem& p, const IVec& box) {
+  const std::vector<IVec> gs = p.EncloseGradients(box);
+  if (gs.empty()) return IVec();
+  IVec h = gs[0];
+  for (size_t k = 1; k < gs.size(); ++k)
+    for (int i = 0; i < h.size(); ++i) h[i] = boost::numeric::hull(h[i], gs[k][i]);
+  return h;
+}
+
+Objective LObjective(const Problem& p) {
+  Objective f;
+  f.enclose = [&p](const IVec& b) { return p.EncloseL(b); };
+  f.gradient = [&p](const IVec& b) { return GradientHull(p, b); };
+  return f;
+}
+
+/// Inputs to try on a box with centre c: the minimisers of the linearised Dini derivative.
+std::vector<Vec> CandidateInputs(const Problem& p, const Vec& c) {
+  const int m = p.m();
+  const auto& U = p.input_box();
+  std::vector<Vec> out;
+  const ClfPoint cp = p.EvalL(c);
+  const auto add = [&out](const Vec& u) {
+    for (const Vec& v : out)
+      if ((v - u).norm() == 0.0) return;
+    out.push_back(u);
+  };
+  if (p.control_affine() && !cp.active_gradients.empty()) {
+    const Mat G = p.InputMatrix(c);
+    for (const Vec& g : cp.active_gradients) {
+      const Vec h = G.transpose() * g;
+      Vec u(m);
+      for (int j = 0; j < m; ++j)
+        u[j] = h[j] > 0 ? U[j].lower() : (h[j] < 0 ? U[j].upper() : Mid(U[j]));
+      add(u);
+    }
+    return out;
+  }
+  // General f: the best of the vertices (m <= 4) and the centre of U, by the double Dini value.
+  std::vector<Vec> cands;
+  Vec centre(m);
+  for (int j = 0; j < m; ++j) centre[j] = Mid(U[j]);
+  cands.push_back(centre);
+  if (m <= 4) {
+    for (int mask = 0; mask < (1 << m); ++mask) {
+      Vec u(m);
+      for (int j = 0; j < m; ++j) u[j] = (mask >> j & 1) ? U[j].upper() : U[j].lower();
+      cands.push_back(u);
+    }
+  }
+  double best = kInf;
+  Vec best_u = centre;
+  for (const Vec& u : cands) {
+    const Vec f = p.F(c, u);
+    double d = kInf;
+    for (const Vec& g : cp.active_gradients) d = std::min(d, g.dot(f));
+    if (d < best) {
+      best = d;
+      best_u = u;
+    }
+  }
+  out.push_back(best_u);
+  return out;
+}
+
+Quantity MakeQuantity(const std::string& name, RigorousSide side) {
+  Quantity q;
+  q.name = name;
+  q.side = side;
+  return q;
+}
+
+void Absorb(Quantity& q, const BnbResult& r) {
+  q.boxes += r.boxes_processed;
+  q.seconds += r.seconds;
+  q.stop = ToString(r.stop);
+}
+
+BnbOptions SearchOptions(const QuantityOptions& o, double seconds) {
+  BnbOptions b;
+  b.rel_tol = o.tol;
+  b.abs_tol = 0.0;
+  b.max_boxes = o.max_boxes;
+  b.max_seconds = std::max(seconds, 1e-3);
+  b.parallel = o.parallel;
+  return b;
+}
+
+}  // namespace
+
+std::string ToString(RigorousSide side) {
+  switch (side) {
+    case RigorousSide::kUpper: return "upper";
+    case RigorousSide::kLower: return "lower";
+    case RigorousSide::kBoth: return "both";
+  }
+  return "unknown";
+}
+
+double Quantity::rigorous() const {
+  if (!ok()) return std::numeric_limits<double>::quiet_NaN();
+  return side == RigorousSide::kLower ? enclosure.lower() : enclosure.upper();
+}
+
+std::vector<const Quantity*> Quantities::All() const {
+  return {&Lhat, &Sstar, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
+}
+
+Interval SpectralNormBound(const IMat& J) {
+  const int r = static_cast<int>(J.rows()), c = static_cast<int>(J.cols());
+  if (r == 0 || c == 0) return Interval(0.0);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j)
+      if (!IsFinite(J(i, j))) return Interval::empty();
+  IMat M(r, c);
+  Mat mid(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) {
+      M(i, j) = Interval(boost::numeric::norm(J(i, j)));
+      mid(i, j) = Mid(J(i, j));
+    }
+  // Upper 1: Frobenius.
+  Interval fro(0.0);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) fro += Square(J(i, j));
+  double upper = sqrt(fro).upper();
+  // Upper 2: Gershgorin on J^T J (every symmetric matrix in the interval product).
+  double gersh = 0.0;
+  for (int i = 0; i < c; ++i) {
+    Interval row(0.0);
+    for (int k = 0; k < r; ++k) row += Square(J(k, i));
+    for (int j = 0; j < c; ++j) {
+      if (j == i) continue;
+      Interval bij(0.0);
+      for (int k = 0; k < r; ++k) bij += J(k, i) * J(k, j);
+      row += Interval(boost::numeric::norm(bij));
+    }
+    gersh = std::max(gersh, row.upper());
+  }
+  upper = std::min(upper, sqrt(Interval(gersh)).upper());
+  // Upper 3: ||J|| <= || |J| || = sqrt(rho(M^T M)) <= sqrt(max_i (M^T M v)_i / v_i) for v > 0.
+  Mat Md(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) Md(i, j) = M(i, j).upper();
+  Vec v = Vec::Ones(c);
+  const Mat A = Md.transpose() * Md;
+  for (int it = 0; it < 60; ++it) {
+    Vec w = A * v;
+    const double nw = w.norm();
+    if (!(nw > 0.0) || !std::isfinite(nw)) break;
+    v = w / nw;
+  }
+  for (int j = 0; j < c; ++j) v[j] = std::max(v[j], 1e-9);
+  {
+    IVec t = IVec::Zero(r);
+    for (int i = 0; i < r; ++i) {
+      Interval s(0.0);
+      for (int j = 0; j < c; ++j) s += M(i, j) * Interval(v[j]);
+      t[i] = s;
+    }
+    double ratio = 0.0;
+    for (int j = 0; j < c; ++j) {
+      Interval s(0.0);
+      for (int i = 0; i < r; ++i) s += M(i, j) * t[i];
+      ratio = std::max(ratio, (s / Interval(v[j])).upper());
+    }
+    upper = std::min(upper, sqrt(Interval(ratio)).upper());
+  }
+  // Lower: |J v| / |v| for a power-iteration vector of mid^T mid, and the column norms.
+  Vec y = Vec::Ones(c);
+  const Mat B = mid.transpose() * mid;
+  for (int it = 0; it < 60; ++it) {
+    Vec w = B * y;
+    const double nw = w.norm();
+    if (!(nw > 0.0) || !std::isfinite(nw)) break;
+    y = w / nw;
+  }
+  double lower = 0.0;
+  const auto try_vector = [&](const Vec& x) {
+    Interval nx(0.0), njx(0.0);
+    for (int j = 0; j < c; ++j) nx += Square(Interval(x[j]));
+    for (int i = 0; i < r; ++i) {
+      Interval s(0.0);
+      for (int j = 0; j < c; ++j) s += J(i, j) * Interval(x[j]);
+      njx += Square(s);
+    }
+    if (nx.lower() > 0.0) lower = std::max(lower, sqrt(njx / nx).lower());
+  };
+  if (y.norm() > 0.0) try_vector(y);
+  for (int j = 0; j < c; ++j) try_vector(Vec::Unit(c, j));
+  return HullOf(std::min(lower, upper), upper);
+}
+
+Interval EncloseDecayRate(const Problem& p, const IVec& box) {
+  const IVec U = InputBox(p);
+  const Interval all = p.EncloseDini(box, U);
+  if (IsEmpty(all)) return Interval::empty();
+  const double w_upper = -all.lower();
+  Vec c(box.size());
+  for (int i = 0; i < box.size(); ++i) c[i] = Mid(box[i]);
+  double w_lower = -kInf;
+  for (const Vec& u : CandidateInputs(p, c)) {
+    const Interval d = p.EncloseDini(box, PointBox(u));
+    if (!IsEmpty(d)) w_lower = std::max(w_lower, -d.upper());
+  }
+  if (std::isnan(w_upper)) return Interval::empty();
+  return Interval(std::min(w_lower, w_upper), w_upper, true);
+}
+
+Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
+  const int n = p.n();
+  for (const Interval* v : {&o.S, &o.s, &o.ehat, &o.qhat})
+    if (!IsFinite(*v)) throw std::invalid_argument("ComputeQuantities: non-finite input");
+  if (!(o.S.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: S must be > 0");
+  if (!(o.s.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: s must be > 0");
+  if (o.ehat.lower() < 0.0 || o.qhat.lower() < 0.0)
+    throw std::invalid_argument("ComputeQuantities: ehat and qhat must be >= 0");
+
+  Quantities Q;
+  const double t_start = Now();
+  const auto deadline_share = [&](double fraction) {
+    const double remaining = o.budget_seconds - (Now() - t_start);
+    return std::max(0.0, std::min(remaining, fraction * o.budget_seconds));
+  };
+  const auto phase = [&](const std::string& name, double t0) {
+    Q.phase_seconds.emplace_back(name, Now() - t0);
+  };
+  const Objective Lobj = LObjective(p);
+  const std::vector<Interval> U = p.input_box();
+
+  // 1. Lhat = sup_{|x| <= S} L.
+  double t0 = Now();
+  Q.Lhat = MakeQuantity("Lhat", RigorousSide::kUpper);
+  {
+    const BnbResult r = Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.05)));
+    Absorb(Q.Lhat, r);
+    Q.Lhat.enclosure = r.enclosure;
+    Q.Lhat.witness = r.witness;
+    Q.Lhat.note = "sup of L over |x| <= S (branch and bound, centred form)";
+  }
+  phase("Lhat", t0);
+
+  // 2. Sstar: smallest R with L > Lhat.hi on the shell R <= |x| <= R + shell.
+  t0 = Now();
+  Q.shell = o.s.upper();
+  Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
+  Q.Sstar.note = "smallest R found with inf L > Lhat on R <= |x| <= R + s (shell)";
+  if (Q.Lhat.ok()) {
+    const double tau = Q.Lhat.enclosure.upper();
+    const double phase_end = Now() + deadline_share(0.15);
+    const auto shell_above = [&](double R) {
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      bo.threshold = tau;
+      const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
+      Absorb(Q.Sstar, r);
+      return r.enclosure.lower() > tau && !r.nan_seen;
+    };
+    double R_fail = o.S.lower();
+    double R_ok = kInf;
+    for (double R = o.S.upper(); R <= 64.0 * o.S.upper() && Now() < phase_end; R *= 1.25) {
+      if (shell_above(R)) {
+        R_ok = R;
+        break;
+      }
+      R_fail = R;
+    }
+    while (std::isfinite(R_ok) && R_ok - R_fail > o.tol * R_ok && Now() < phase_end) {
+      const double mid = 0.5 * (R_fail + R_ok);
+      if (shell_above(mid)) R_ok = mid;
+      else R_fail = mid;
+    }
+    if (std::isfinite(R_ok)) {
+      Q.Sstar.enclosure = HullOf(std::min(R_fail, R_ok), R_ok);
+    } else {
+      Q.problems.push_back("Sstar: no shell with L > Lhat found within the budget (up to 64 S)");
+    }
+  }
+  phase("Sstar", t0);
+  const double Sstar_hi = Q.Sstar.ok() ? Q.Sstar.enclosure.upper() : kInf;
+  Q.Rc = Sstar_hi + (o.margin ? *o.margin : o.s.upper());
+
+  // 3. Lhatstar = sup_{|x| <= Sstar} L.
+  t0 = Now();
+  Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
+  Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
+  if (Q.Sstar.ok()) {
+    const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi), SearchOptions(o, deadline_share(0.05)));
+    Absorb(Q.Lhatstar, r);
+    Q.Lhatstar.enclosure = r.enclosure;
+    Q.Lhatstar.witness = r.witness;
+  }
+  phase("Lhatstar", t0);
+
+  const bool have_Rc = std::isfinite(Q.Rc);
+  // 4. LipL on B_Rc: max over possibly-active pieces of |grad_x G| (Clarke bound).
+  t0 = Now();
+  Q.LipL = MakeQuantity("LipL", RigorousSide::kUpper);
+  Q.LipL.note = "sup over |x| <= Rc of |grad_x G| over the pieces that can be active (Clarke)";
+  if (have_Rc) {
+    Objective f;
+    f.enclose = [&p](const IVec& b) {
+      const std::vector<IVec> gs = p.EncloseGradients(b);
+      double lo = kInf, hi = -kInf;
+      for (const IVec& g : gs) {
+        Interval q(0.0);
+        for (int i = 0; i < g.size(); ++i) q += Square(g[i]);
+        const Interval nrm = sqrt(q);
+        if (IsEmpty(nrm)) return Interval::empty();
+        lo = std::min(lo, nrm.lower());
+        hi = std::max(hi, nrm.upper());
+      }
+      return HullOf(lo, hi);
+    };
+    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, deadline_share(0.08)));
+    Absorb(Q.LipL, r);
+    Q.LipL.enclosure = r.enclosure;
+    Q.LipL.witness = r.witness;
+  }
+  phase("LipL", t0);
+
+  // 5. Lipf = sup over B_Rc x U of the spectral norm of df/dx.
+  t0 = Now();
+  Q.Lipf = MakeQuantity("Lipf", RigorousSide::kUpper);
+  Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
+  if (have_Rc) {
+    Objective f;
+    f.enclose = [&p, n](const IVec& b) {
+      return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
+    };
+    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05)));
+    Absorb(Q.Lipf, r);
+    Q.Lipf.enclosure = r.enclosure;
+    Q.Lipf.witness = r.witness;
+  }
+  phase("Lipf", t0);
+
+  // 6. Mtilde = sup over B_Rc x U of |f|.
+  t0 = Now();
+  Q.Mtilde = MakeQuantity("Mtilde", RigorousSide::kUpper);
+  Q.Mtilde.note = "sup over |x| <= Rc, u in U of |f(x, u)|";
+  if (have_Rc) {
+    Objective f;
+    f.enclose = [&p, n](const IVec& b) {
+      const IVec v = p.F(IVec(b.head(n)), IVec(b.tail(b.size() - n)));
+      Interval q(0.0);
+      for (int i = 0; i < v.size(); ++i) q += Square(v[i]);
+      return sqrt(q);
+    };
+    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05)));
+    Absorb(Q.Mtilde, r);
+    Q.Mtilde.enclosure = r.enclosure;
+    Q.Mtilde.witness = r.witness;
+  }
+  phase("Mtilde", t0);
+
+  // 7. shat = s - ehat - qhat (E10: the seed writes >= 0; > 0 is needed).
+  Q.shat = MakeQuantity("shat", RigorousSide::kLower);
+  Q.shat.enclosure = o.s - o.ehat - o.qhat;
+  Q.shat.stop = "exact";
+  Q.shat.note = "s - ehat - qhat (E10)";
+  if (!(Q.shat.enclosure.lower() > 0.0)) Q.problems.push_back("shat = s - ehat - qhat is not > 0");
+
+  // 8. lhat = inf over shat <= |x| <= Rc of L.
+  t0 = Now();
+  Q.lhat = MakeQuantity("lhat", RigorousSide::kLower);
+  Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
+  if (have_Rc && Q.shat.enclosure.lower() > 0.0 && Q.shat.enclosure.lower() < Q.Rc) {
+    const BnbResult r = Minimize(Lobj, Region::Annulus(n, Q.shat.enclosure.lower(), Q.Rc),
+                                 SearchOptions(o, deadline_share(0.08)));
+    Absorb(Q.lhat, r);
+    Q.lhat.enclosure = r.enclosure;
+    Q.lhat.witness = r.witness;
+  }
+  phase("lhat", t0);
+
+  // 9. sstar = largest rho with sup_{|x| <= rho} L < lhat.lo / 4.
+  t0 = Now();
+  Q.sstar = MakeQuantity("sstar", RigorousSide::kLower);
+  Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
+  if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
+    const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
+    const double phase_end = Now() + deadline_share(0.12);
+    const auto ball_below = [&](double rho) {
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      bo.threshold = tau;
+      const BnbResult r = Maximize(Lobj, Region::Ball(n, rho), bo);
+      Absorb(Q.sstar, r);
+      return r.enclosure.upper() < tau && !r.nan_seen;
+    };
+    double rho_ok = 0.0;
+    double rho_fail = Q.shat.enclosure.lower();
+    if (ball_below(rho_fail)) {
+      rho_ok = rho_fail;
+    } else {
+      while (rho_fail - rho_ok > o.tol * rho_fail && Now() < phase_end) {
+        const double mid = rho_ok > 0.0 ? 0.5 * (rho_ok + rho_fail) : 0.5 * rho_fail;
+        if (ball_below(mid)) rho_ok = mid;
+        else rho_fail = mid;
+      }
+    }
+    if (rho_ok > 0.0) Q.sstar.enclosure = HullOf(rho_ok, rho_fail);
+    else Q.problems.push_back("sstar: no ball with L < lhat/4 certified within the budget");
+  }
+  phase("sstar", t0);
+
+  // 10. wbar = inf over sstar/2 <= |x| <= Rc of w.
+  t0 = Now();
+  Q.wbar = MakeQuantity("wbar", RigorousSide::kLower);
+  Q.wbar.note =
+      "inf of w(x) = -min_u D_{f(x,u)} L(x) over sstar.lo/2 <= |x| <= Rc (E1); lower end from "
+      "inputs chosen per box, upper end from the enclosure over all of U";
+  if (have_Rc && Q.sstar.ok()) {
+    const double inner = (Interval(Q.sstar.enclosure.lower()) / Interval(2.0)).lower();
+    const Region annulus = Region::Annulus(n, inner, Q.Rc);
+    const double phase_end = Now() + deadline_share(0.35);
+    // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
+    std::mt19937_64 gen(20250314);
+    std::normal_distribution<double> n01;
+    std::uniform_real_distribution<double> u01;
+    const int samples = 400 * n;
+    for (int k = 0; k < samples && !Q.violation && Now() < phase_end; ++k) {
+      Vec x(n);
+      for (int i = 0; i < n; ++i) x[i] = n01(gen);
+      const double nx = x.norm();
+      if (!(nx > 0.0)) continue;
+      x *= (inner + (Q.Rc - inner) * u01(gen)) / nx;
+      if (!annulus.CertainlyContains(x)) continue;
+      const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
+      if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm()};
+    }
+    if (!Q.violation) {
+      Objective f;
+      f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      bo.stop_at_point = -std::numeric_limits<double>::min();
+      const BnbResult r = Minimize(f, annulus, bo);
+      Absorb(Q.wbar, r);
+      Q.wbar.enclosure = r.enclosure;
+      Q.wbar.witness = r.witness;
+      if (r.witness && r.witness_value.upper() < 0.0) {
+        const Interval d = p.EncloseDini(PointBox(*r.witness), InputBox(p));
+        if (d.lower() > 0.0)
+          Q.violation = DecayViolation{*r.witness, d, p.EncloseL(PointBox(*r.witness)), r.witness->norm()};
+      }
+    }
+    if (Q.violation) {
+      Q.wbar.witness = Q.violation->x;
+      // w(x) <= -lo D < 0 at the counterexample, so wbar < 0.
+      Q.wbar.enclosure = HullOf(std::min(Q.wbar.ok() ? Q.wbar.enclosure.lower() : -kInf,
+                                         -Q.violation->min_dini.lower()),
+                                -Q.violation->min_dini.lower());
+      if (Q.wbar.stop == "not run") Q.wbar.stop = "counterexample";
+    }
+  }
+  phase("wbar", t0);
+  for (const Quantity* q : Q.All())
+    if (!q->ok() && q->stop != "not run")
+      Q.problems.push_back(q->name + ": enclosure not finite (" + q->stop + ")");
+  return Q;
+}
+
+}  // namespace fbv::bounds

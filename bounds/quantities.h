@@ -1,0 +1,107 @@
+#pragma once
+/// @file
+/// The quantities of the paper's construction (theory.md 2.2) with the tight comparison functions
+/// of theory.md 2.3, each as a rigorous enclosure computed by branch and bound on a bounds::Problem.
+///
+/// Geometry, constants ball and choices [C] (documented in the report):
+///  - Lhat = sup_{|x| <= S} L                                  rigorous side: upper
+///  - Sstar: the smallest R found with inf over the shell R <= |x| <= R + shell of L > Lhat.hi,
+///    shell := s. Sampled states move by at most delta (Mtilde + qbar) per step, which (H4) keeps
+///    below s, so samples starting in {L <= Lhat} cannot cross the shell: they stay in B_Sstar.
+///    (theory.md 2.3 "S* = sup{|x| : L(x) <= Lhat}", restricted to what the proof uses.) upper
+///  - Lhatstar = sup_{|x| <= Sstar.hi} L                       upper
+///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default s, theory.md 2.4 item 1; the
+///    fixed-point condition rho_m >= max{delta (Mtilde + qbar), ebar, r, ...} is checked by the
+///    caller: every term is below s when (H4) and the decay-domain conditions hold)
+///  - LipL = sup_{B_Rc} max over pieces that can be active of |grad_x G| (Clarke bound, 2.3) upper
+///  - Lipf = sup_{B_Rc x U} of the spectral norm of df/dx (min of Frobenius, Gershgorin on J^T J
+///    and Collatz-Wielandt on |J|^T |J|)                        upper
+///  - Mtilde = sup_{B_Rc x U} |f(x, u)|                        upper
+///  - shat = s - ehat - qhat (interval)                         lower (must be > 0, E10)
+///  - lhat = inf_{shat.lo <= |x| <= Rc} L  (alpha1(shat), restricted to the constants ball) lower
+///  - sstar = the largest rho found with sup_{|x| <= rho} L < lhat.lo / 4            lower
+///  - wbar = inf_{sstar.lo/2 <= |x| <= Rc} w(x), w(x) = -min_{u in U} D_{f(x,u)} L(x) (E1).
+///    On a box X, w >= -hi EncloseDini(X, {u_X}) for inputs u_X chosen at the box centre (bang-bang
+///    along the active gradients for control-affine problems, the best vertex or centre of U
+///    otherwise), and w <= -lo EncloseDini(X, U). A point c of the annulus with
+///    lo EncloseDini({c}, U) > 0 has no decay direction: a counterexample.   lower
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bounds/branch_and_bound.h"
+#include "bounds/problem.h"
+
+namespace fbv::bounds {
+
+/// Which end of an enclosure a certificate may use.
+enum class RigorousSide { kUpper, kLower, kBoth };
+std::string ToString(RigorousSide side);
+
+/// One quantity: an enclosure of its exact value, the side that is rigorous, a witness.
+struct Quantity {
+  std::string name;
+  Interval enclosure = Interval::empty();
+  RigorousSide side = RigorousSide::kUpper;
+  std::optional<Vec> witness;
+  long boxes = 0;
+  double seconds = 0.0;
+  std::string stop = "not run";  ///< stop reason of the last search ("converged", "time-limit", ...)
+  std::string note;              ///< method of computation, limitations
+  /// True when both ends are finite (an empty / NaN / unbounded enclosure never certifies).
+  bool ok() const { return IsFinite(enclosure); }
+  /// The rigorous end (upper or lower); NaN when not ok().
+  double rigorous() const;
+};
+
+/// A state where no input decreases L: lo of the enclosure of min_u D_{f(x,u)} L(x) over all U
+/// is > 0 (re-checked by interval evaluation at the point).
+struct DecayViolation {
+  Vec x;
+  Interval min_dini;   ///< enclosure of {D_{f(x,u)} L(x) : u in U}; lower end > 0
+  Interval L;          ///< enclosure of L(x)
+  double norm = 0.0;
+};
+
+/// Inputs of ComputeQuantities.
+struct QuantityOptions {
+  Interval S{1.0};
+  Interval s{0.4};
+  Interval ehat{0.05};
+  Interval qhat{0.05};
+  /// Rc = Sstar.hi + margin; nullopt means margin = s.hi. 0 reproduces the seed's B_Sstar.
+  std::optional<double> margin;
+  double tol = 1e-3;             ///< relative tolerance of every search
+  double budget_seconds = 10.0;  ///< total wall-clock budget, split over the phases
+  long max_boxes = 4000000;      ///< per search
+  bool parallel = true;
+};
+
+/// All quantities of theory.md 2.2 plus the search facts.
+struct Quantities {
+  Quantity Lhat, Sstar, Lhatstar, LipL, Lipf, Mtilde, shat, lhat, sstar, wbar;
+  double Rc = 0.0;          ///< radius of the constants ball
+  double shell = 0.0;       ///< width of the Sstar shell (= s.hi)
+  std::optional<DecayViolation> violation;  ///< from the wbar search
+  std::vector<std::string> problems;        ///< reasons a quantity could not be computed
+  /// Wall time per phase, in seconds (for provenance).
+  std::vector<std::pair<std::string, double>> phase_seconds;
+  /// The quantities in the order of theory.md 2.2.
+  std::vector<const Quantity*> All() const;
+};
+
+/// Rigorous upper / lower bounds of the spectral norm of every matrix in the interval matrix J:
+/// lower = best |J v| / |v| over a power-iteration vector and the unit vectors; upper = min of the
+/// Frobenius norm, Gershgorin on J^T J and Collatz-Wielandt on |J|^T |J|.
+Interval SpectralNormBound(const IMat& J);
+
+/// Enclosure of {w(x) : x in box} with w(x) = -min_{u in U} D_{f(x,u)} L(x) (see the file comment).
+Interval EncloseDecayRate(const Problem& p, const IVec& box);
+
+/// Computes every quantity. Never throws for mathematical failures: a quantity that could not be
+/// enclosed is not ok() and `problems` says why. Throws std::invalid_argument for S <= 0,
+/// s <= 0 or non-finite inputs.
+Quantities ComputeQuantities(const Problem& p, const QuantityOptions& options);
+
+}  // namespace fbv::bounds
