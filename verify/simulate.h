@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// Sample-and-hold simulation under measurement error and disturbance (theory.md 1 and 6.3):
+///   x' = f(x, u_k) + q_k on [k delta, (k+1) delta),  u_k = kappa(x_k + e_k),
+/// with e_k, q_k drawn i.i.d. uniformly in the balls of radius ebar and qbar (or on the spheres),
+/// from a seeded stream that depends only on (seed, run, step): every method sees the same noise.
+/// Between samples the flow is exact where the problem has one (ENDI, theory.md 6.4), else
+/// Boost.Odeint's Dormand-Prince 5(4) restarted at every sampling instant (tolerance 1e-10).
+///
+/// Metrics (theory.md 6.3 [C]): M = ||mean_i x^i(t_f)||, D = ||std_i x^i(t_f)|| (component-wise
+/// sample standard deviation with N - 1, then the Euclidean norm), plus both as curves over the
+/// sampling instants.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bounds/problem.h"
+#include "verify/controllers.h"
+
+namespace fbv::verify {
+
+/// How the flow between samples is computed.
+enum class Integrator { kAuto, kExact, kOdeint };
+
+/// One simulation campaign (one method, one delta, one (ebar, qbar)).
+struct SimulationOptions {
+  Method method = Method::kObc;
+  ControllerParams controller;   ///< delta, r, alpha, solver path
+  double ebar = 0.0;             ///< measurement-error bound [x]
+  double qbar = 0.0;             ///< disturbance bound [x]/[t]
+  double T = 20.0;               ///< horizon t_f [t]
+  int runs = 20;                 ///< number of initial states
+  std::uint64_t seed = 1;        ///< seeds the initial states and the noise
+  double S = 0.0;                ///< norm of the initial states; <= 0 means problem.defaults().S
+  bool noise_on_sphere = false;  ///< draw e_k, q_k on the spheres (worst magnitude) instead
+  Integrator integrator = Integrator::kAuto;
+  int threads = 1;               ///< parallel runs (forced to 1 for the Ipopt path)
+  std::vector<Vec> initial_states;  ///< when non-empty, used instead of generated ones
+};
+
+/// One trajectory.
+struct RunResult {
+  std::vector<Vec> samples;  ///< x(k delta), k = 0 .. steps
+  double final_norm = 0.0;
+  double max_norm = 0.0;
+  double seconds = 0.0;      ///< wall time of this run
+  bool diverged = false;     ///< left ||x|| <= 1e6 or became non-finite (then stopped)
+};
+
+/// The outcome of a campaign.
+struct SimulationResult {
+  double M = 0.0;
+  double D = 0.0;
+  double seconds_per_run = 0.0;
+  std::vector<double> times;      ///< k delta
+  std::vector<double> mean_norm;  ///< ||mean_i x^i(t)|| at each sampling instant
+  std::vector<double> std_norm;   ///< ||std_i x^i(t)||
+  std::vector<RunResult> runs;
+  std::string integrator;         ///< "exact" or "odeint-dopri5"
+};
+
+/// The `count` initial states of norm S for a problem of dimension n: x0^i = S g_i / ||g_i|| with
+/// g_i ~ N(0, I) from `seed` (theory.md 6.3 [C], the same for every method). For ENDI (n = 5)
+/// the paper's state (-1, 0.5, 0.2, 0.1, 0.1), scaled to norm S, is state 0.
+std::vector<Vec> InitialStates(int n, double S, int count, std::uint64_t seed);
+
+/// e_k (kind 0) or q_k (kind 1) of run `run` at step `step`: a unit-ball (or unit-sphere) sample
+/// that the caller scales by ebar or qbar. Depends only on (seed, run, step, kind).
+Vec NoiseSample(int n, std::uint64_t seed, int run, int step, int kind, bool on_sphere);
+
+/// Runs the campaign. Throws bounds::UsageError for invalid options.
+SimulationResult Simulate(const bounds::Problem& problem, const SimulationOptions& options);
+
+/// x((k+1) delta) from x(k delta) = x under constant u and q (exact flow or odeint).
+Vec FlowOneStep(const bounds::Problem& problem, const Vec& x, const Vec& u, const Vec& q,
+                double delta, Integrator integrator);
+
+}  // namespace fbv::verify
