@@ -1,12 +1,12 @@
 #include "clf/registry.h"
 
 #include "bounds/errors.h"
+#include "clf/endi_problem.h"
 #include "clf/problem_file.h"
 
 namespace fbv::clf {
 
-// Stub until the built-in models land (issue 2).
-std::vector<std::string> BuiltinProblemNames() { return {}; }
+std::vector<std::string> BuiltinProblemNames() { return {"endi"}; }
 
 std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path) {
   const auto ends_with = [&](const std::string& suf) {
@@ -15,6 +15,7 @@ std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path) {
   };
   if (ends_with(".yaml") || ends_with(".yml") || name_or_path.find('/') != std::string::npos)
     return LoadProblemFile(name_or_path);
+  if (name_or_path == "endi") return std::make_unique<EndiProblem>();
   throw bounds::UsageError("unknown problem '" + name_or_path + "'");
 }
 

@@ -1,0 +1,532 @@
+#include "clf/endi_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace fbv::clf {
+
+using bounds::FastInterval;
+using bounds::Interval;
+using bounds::IVec;
+using bounds::Vec;
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- double: trust-region subproblem on the circle ---------------------------------------------
+
+/// G(lambda) = beta0 + b1 c + b2 s + beta3 cos 2lambda + beta4 sin 2lambda, with the 2x2 data of
+/// the quadratic form v^T A v / 2 + b.v.
+template <typename T>
+struct Trig {
+  T beta0, b1, b2, beta3, beta4;
+  T A11, A12, A22;
+};
+
+template <typename T>
+Trig<T> CalcTrig(const endi::Coefficients<T>& k) {
+  using endi::Sq;
+  Trig<T> t;
+  t.A11 = Sq(k.K11) + Sq(k.K21);
+  t.A22 = Sq(k.K12) + Sq(k.K22);
+  t.A12 = k.K11 * k.K12 + k.K21 * k.K22;
+  t.b1 = k.bF1 - (k.K11 * k.r1 + k.K21 * k.r2);
+  t.b2 = k.bF2 - (k.K12 * k.r1 + k.K22 * k.r2);
+  t.beta0 = k.p0 + (Sq(k.r1) + Sq(k.r2)) / T(2.0) + (t.A11 + t.A22) / T(4.0);
+  t.beta3 = (t.A11 - t.A22) / T(4.0);
+  t.beta4 = t.A12 / T(2.0);
+  return t;
+}
+
+endi::State<double> ToState(const Vec& x) {
+  if (x.size() != endi::kNumStates)
+    throw std::invalid_argument("endi: state of dimension " + std::to_string(x.size()) + ", expected 5");
+  return {x[0], x[1], x[2], x[3], x[4]};
+}
+
+/// Solves g1^2/mu^2 + g2^2/(d+mu)^2 = 1 for mu in (lo, hi) where the residual
+/// psi(mu) = 1/n(mu) - 1 changes sign (increasing: psi(lo) < 0 < psi(hi) when `increasing`).
+double SolveSecular(double g1, double g2, double d, double lo, double hi, bool increasing) {
+  const auto psi = [&](double mu, double* dpsi) {
+    const double t1 = g1 / mu, t2 = g2 / (d + mu);
+    const double n2 = t1 * t1 + t2 * t2;
+    const double n = std::sqrt(n2);
+    const double dn = (-t1 * t1 / mu - t2 * t2 / (d + mu)) / n;
+    *dpsi = -dn / n2;
+    return 1.0 / n - 1.0;
+  };
+  double mu = 0.5 * (lo + hi);
+  for (int it = 0; it < 100; ++it) {
+    double dp;
+    const double p = psi(mu, &dp);
+    if (p == 0.0) return mu;
+    if ((p < 0.0) == increasing) lo = mu; else hi = mu;
+    double next = mu - p / dp;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - mu) <= 1e-16 * std::abs(mu) || hi - lo <= 1e-16 * std::abs(mu)) return next;
+    mu = next;
+  }
+  return mu;
+}
+
+double Wrap(double l) {
+  l = std::fmod(l, kTwoPi);
+  if (l < 0.0) l += kTwoPi;
+  if (l >= kTwoPi) l = 0.0;
+  return l;
+}
+
+/// Newton polish of a stationary point of the trigonometric form; returns (lambda, G).
+std::pair<double, double> Polish(const endi::State<double>& x, const Trig<double>& t, double l) {
+  for (int it = 0; it < 3; ++it) {
+    const double c = std::cos(l), s = std::sin(l);
+    const double c2 = c * c - s * s, s2 = 2.0 * c * s;
+    const double d1 = -t.b1 * s + t.b2 * c - 2.0 * t.beta3 * s2 + 2.0 * t.beta4 * c2;
+    const double d2 = -t.b1 * c - t.b2 * s - 4.0 * t.beta3 * c2 - 4.0 * t.beta4 * s2;
+    if (!(d2 > 0.0)) break;
+    const double step = d1 / d2;
+    if (!(std::abs(step) < 0.2)) break;
+    l -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  l = Wrap(l);
+  return {l, endi::G(x, std::cos(l), std::sin(l))};
+}
+
+}  // namespace
+
+EndiMinimum MinimizeEndiG(const endi::State<double>& x, bool all, double rel_tol,
+                          int representatives) {
+  const endi::Coefficients<double> k = endi::CalcCoefficients(x);
+  const Trig<double> t = CalcTrig(k);
+  EndiMinimum out;
+  const double amplitude = std::abs(t.b1) + std::abs(t.b2) + std::abs(t.beta3) + std::abs(t.beta4);
+  if (2.0 * amplitude <= rel_tol * (1.0 + std::abs(t.beta0))) {
+    out.degenerate = true;
+    double best = kInf;
+    const int r = std::max(1, representatives);
+    for (int j = 0; j < r; ++j) {
+      const double l = kTwoPi * j / r;
+      out.minimizers.push_back(l);
+      best = std::min(best, endi::G(x, std::cos(l), std::sin(l)));
+    }
+    out.value = best;
+    return out;
+  }
+  // Eigen-decomposition of A: a1 = tr/2 - rad (eigenvector e1), a2 = tr/2 + rad (e2).
+  const double dlt = 0.5 * (t.A11 - t.A22);
+  const double rad = std::hypot(dlt, t.A12);
+  const double d = 2.0 * rad;
+  double e1x = 1.0, e1y = 0.0, e2x = 0.0, e2y = 1.0;
+  if (rad > 0.0) {
+    const double psi = 0.5 * std::atan2(t.A12, dlt);
+    e2x = std::cos(psi); e2y = std::sin(psi);
+    e1x = -e2y; e1y = e2x;
+  }
+  const double g1 = e1x * t.b1 + e1y * t.b2, g2 = e2x * t.b1 + e2y * t.b2;
+  const double gn = std::hypot(g1, g2);
+  const double tiny = 1e-300 + 1e-17 * gn;
+
+  std::vector<std::pair<double, double>> ys;  // candidate points y in the eigenbasis
+  const auto add_mu = [&](double mu) {
+    double y1 = -g1 / mu, y2 = -g2 / (d + mu);
+    const double n = std::hypot(y1, y2);
+    ys.emplace_back(y1 / n, y2 / n);
+  };
+  if (std::abs(g1) > tiny) {
+    if (d == 0.0) {
+      ys.emplace_back(-g1 / gn, -g2 / gn);
+    } else {
+      add_mu(SolveSecular(g1, g2, d, std::abs(g1) * (1.0 - 1e-15), gn * (1.0 + 1e-15), true));
+      if (all && std::abs(g2) > tiny) {
+        const double rho = std::cbrt((g1 * g1) / (g2 * g2));
+        const double mum = -rho * d / (1.0 + rho);
+        const double t1 = g1 / mum, t2 = g2 / (d + mum);
+        if (t1 * t1 + t2 * t2 < 1.0) {
+          add_mu(SolveSecular(g1, g2, d, -d, mum, true));
+          add_mu(SolveSecular(g1, g2, d, mum, 0.0, false));
+        }
+      }
+    }
+  } else {
+    // Hard case: b has no component along the eigenvector of the least eigenvalue.
+    if (std::abs(g2) >= d) {
+      ys.emplace_back(0.0, g2 > 0.0 ? -1.0 : 1.0);
+    } else {
+      const double y2 = -g2 / d, y1 = std::sqrt(std::max(0.0, 1.0 - y2 * y2));
+      ys.emplace_back(y1, y2);
+      ys.emplace_back(-y1, y2);
+    }
+  }
+  std::vector<std::pair<double, double>> cands;
+  for (const auto& [y1, y2] : ys) {
+    const double v1 = y1 * e1x + y2 * e2x, v2 = y1 * e1y + y2 * e2y;
+    cands.push_back(Polish(x, t, std::atan2(v2, v1)));
+  }
+  double best = kInf;
+  for (const auto& c : cands) best = std::min(best, c.second);
+  out.value = best;
+  if (!all) {
+    for (const auto& c : cands)
+      if (c.second == best) { out.minimizers.push_back(c.first); break; }
+    return out;
+  }
+  std::sort(cands.begin(), cands.end());
+  const double tol = rel_tol * (1.0 + std::abs(best));
+  for (const auto& c : cands) {
+    if (c.second > best + tol) continue;
+    bool dup = false;
+    for (double m : out.minimizers) {
+      const double dl = std::abs(m - c.first);
+      if (std::min(dl, kTwoPi - dl) < 1e-7) dup = true;
+    }
+    if (!dup) out.minimizers.push_back(c.first);
+  }
+  return out;
+}
+
+// ---- interval: precomputed lambda cells ---------------------------------------------------------
+
+namespace {
+
+constexpr int kCells0 = 16;     // cells at level 0
+constexpr int kTableLevels = 10; // levels 0..kTableLevels-1 are tabulated
+constexpr int kMaxLevel = 22;
+
+/// Enclosures over one lambda cell [2 pi k / N, 2 pi (k+1) / N] (N = kCells0 2^level) and at its
+/// midpoint, stored as plain doubles (lo, hi).
+struct CellData {
+  double c[2], s[2], c2[2], s2[2];      // cos, sin, cos 2l, sin 2l over the cell
+  double cm[2], sm[2], c2m[2], s2m[2];  // the same at the exact midpoint
+  double hw;                            // upper bound of the half width
+};
+
+void Store(const Interval& v, double out[2]) {
+  out[0] = v.lower();
+  out[1] = v.upper();
+}
+
+CellData MakeCell(int level, long long k) {
+  const long long n = static_cast<long long>(kCells0) << level;
+  const Interval pi = bounds::Pi();
+  const Interval a = pi * bounds::Exact(2 * k, n), b = pi * bounds::Exact(2 * (k + 1), n);
+  const Interval lam(a.lower(), b.upper());
+  const Interval mid = pi * bounds::Exact(2 * k + 1, n);
+  CellData cd;
+  Store(cos(lam), cd.c);
+  Store(sin(lam), cd.s);
+  Store(cos(Interval(2.0) * lam), cd.c2);
+  Store(sin(Interval(2.0) * lam), cd.s2);
+  Store(cos(mid), cd.cm);
+  Store(sin(mid), cd.sm);
+  Store(cos(Interval(2.0) * mid), cd.c2m);
+  Store(sin(Interval(2.0) * mid), cd.s2m);
+  cd.hw = (pi / Interval(static_cast<double>(n))).upper();
+  return cd;
+}
+
+const std::vector<CellData>& CellTable() {
+  static const std::vector<CellData> table = [] {
+    std::vector<CellData> t;
+    t.reserve(static_cast<std::size_t>(kCells0) * ((1u << kTableLevels) - 1));
+    for (int level = 0; level < kTableLevels; ++level)
+      for (long long k = 0; k < (static_cast<long long>(kCells0) << level); ++k)
+        t.push_back(MakeCell(level, k));
+    return t;
+  }();
+  return table;
+}
+
+std::size_t TableIndex(int level, long long k) {
+  return static_cast<std::size_t>(kCells0) * ((std::size_t{1} << level) - 1) + static_cast<std::size_t>(k);
+}
+
+inline FastInterval FI(const double v[2]) { return FastInterval(v[0], v[1], true); }
+
+template <typename T>
+T EvalTrig(const Trig<T>& t, const T& c, const T& s, const T& c2, const T& s2) {
+  return t.beta0 + t.b1 * c + t.b2 * s + t.beta3 * c2 + t.beta4 * s2;
+}
+template <typename T>
+T EvalTrigD(const Trig<T>& t, const T& c, const T& s, const T& c2, const T& s2) {
+  return t.b2 * c - t.b1 * s + T(2.0) * (t.beta4 * c2 - t.beta3 * s2);
+}
+
+struct FastCell {
+  int level;
+  long long k;
+  double lb;
+  bool refinable;
+};
+
+Interval CellLambda(int level, long long k) {
+  const long long n = static_cast<long long>(kCells0) << level;
+  const Interval pi = bounds::Pi();
+  const Interval a = pi * bounds::Exact(2 * k, n), b = pi * bounds::Exact(2 * (k + 1), n);
+  return Interval(a.lower(), b.upper());
+}
+
+}  // namespace
+
+LambdaCover EndiProblem::EncloseCover(const IVec& box) const {
+  if (box.size() != endi::kNumStates)
+    throw std::invalid_argument("endi: box of dimension " + std::to_string(box.size()) + ", expected 5");
+  LambdaCover out;
+  for (int i = 0; i < box.size(); ++i) {
+    if (bounds::IsEmpty(box[i]) || !bounds::IsFinite(box[i])) {
+      out.L = Interval::empty();
+      return out;
+    }
+  }
+  const std::vector<CellData>& table = CellTable();
+  // Candidate minimiser at the box midpoint; its cos/sin enclosed before the upward scope.
+  endi::State<double> xm;
+  for (int i = 0; i < endi::kNumStates; ++i) xm[i] = bounds::Mid(box[i]);
+  const EndiMinimum mm = MinimizeEndiG(xm, false);
+  const double lstar = mm.minimizers.empty() ? 0.0 : mm.minimizers.front();
+  const Interval cstar_i = cos(Interval(lstar)), sstar_i = sin(Interval(lstar));
+
+  std::vector<FastCell> current, next, done;
+  double ub = kInf;
+  bool failed = false;
+  {
+    bounds::UpwardScope scope;
+    endi::State<FastInterval> X;
+    for (int i = 0; i < endi::kNumStates; ++i) X[i] = bounds::ToFast(box[i]);
+    const endi::Coefficients<FastInterval> k = endi::CalcCoefficients(X);
+    const Trig<FastInterval> t = CalcTrig(k);
+    const FastInterval cstar = bounds::ToFast(cstar_i), sstar = bounds::ToFast(sstar_i);
+    // Centered form in x about xm: G(x; l) in G(xm; l) + grad_x G(X; l) . (X - xm).
+    endi::State<FastInterval> XM, dX;
+    for (int i = 0; i < endi::kNumStates; ++i) {
+      XM[i] = FastInterval(xm[i]);
+      dX[i] = X[i] - XM[i];
+    }
+    const Trig<FastInterval> tm = CalcTrig(endi::CalcCoefficients(XM));
+    const auto centered_x = [&](const FastInterval& c, const FastInterval& s) {
+      const auto g = endi::GradXG(X, c, s);
+      FastInterval r(0.0);
+      for (int j = 0; j < endi::kNumStates; ++j) r += g[j] * dX[j];
+      return r;
+    };
+    const FastInterval c2star = cstar * cstar - sstar * sstar, s2star = FastInterval(2.0) * cstar * sstar;
+    ub = endi::EvalCoefficients(k, cstar, sstar).upper();
+    ub = std::min(ub, (EvalTrig(tm, cstar, sstar, c2star, s2star) + centered_x(cstar, sstar)).upper());
+
+    const auto evaluate = [&](int level, long long idx) {
+      CellData local;
+      const CellData* cd;
+      if (level < kTableLevels) {
+        cd = &table[TableIndex(level, idx)];
+      } else {
+        local = MakeCell(level, idx);
+        cd = &local;
+      }
+      const FastInterval gn = EvalTrig(t, FI(cd->c), FI(cd->s), FI(cd->c2), FI(cd->s2));
+      if (gn.lower() > ub) return FastCell{level, idx, gn.lower(), false};
+      const FastInterval gm = EvalTrig(t, FI(cd->cm), FI(cd->sm), FI(cd->c2m), FI(cd->s2m));
+      const FastInterval dg = EvalTrigD(t, FI(cd->c), FI(cd->s), FI(cd->c2), FI(cd->s2));
+      const FastInterval mv = gm + dg * FastInterval(-cd->hw, cd->hw, true);
+      FastCell fc{level, idx, std::max(gn.lower(), mv.lower()), false};
+      if (std::isnan(gn.lower()) || std::isnan(gm.upper()) || std::isnan(fc.lb)) failed = true;
+      ub = std::min(ub, gm.upper());
+      const double slack = gm.lower() - fc.lb;
+      fc.refinable = slack > 0.25 * (gm.upper() - gm.lower()) + 1e-15 * (1.0 + std::abs(gm.lower()));
+      return fc;
+    };
+    for (long long i = 0; i < kCells0; ++i) current.push_back(evaluate(0, i));
+    int evaluations = kCells0;
+    const int budget = min_type_options().max_evaluations;
+    while (!current.empty() && !failed) {
+      next.clear();
+      for (const FastCell& c : current) {
+        if (c.lb > ub) continue;
+        if (!c.refinable || c.level >= kMaxLevel || evaluations >= budget) {
+          done.push_back(c);
+          continue;
+        }
+        next.push_back(evaluate(c.level + 1, 2 * c.k));
+        next.push_back(evaluate(c.level + 1, 2 * c.k + 1));
+        evaluations += 2;
+      }
+      current.swap(next);
+    }
+    // Second stage on the surviving cells: mean-value form in x and lambda about (xm, lambda_m):
+    // G(x; l) in G(xm; l_m) + grad_x G(X; cell) . (X - xm) + dG/dl(xm; cell) [-hw, hw].
+    if (!failed) {
+      for (FastCell& c : done) {
+        if (c.lb > ub) continue;
+        CellData local;
+        const CellData* cd;
+        if (c.level < kTableLevels) {
+          cd = &table[TableIndex(c.level, c.k)];
+        } else {
+          local = MakeCell(c.level, c.k);
+          cd = &local;
+        }
+        const FastInterval gm = EvalTrig(tm, FI(cd->cm), FI(cd->sm), FI(cd->c2m), FI(cd->s2m));
+        const FastInterval dl = EvalTrigD(tm, FI(cd->c), FI(cd->s), FI(cd->c2), FI(cd->s2));
+        const FastInterval lbc = gm + centered_x(FI(cd->c), FI(cd->s)) + dl * FastInterval(-cd->hw, cd->hw, true);
+        if (std::isnan(lbc.lower())) {
+          failed = true;
+          break;
+        }
+        c.lb = std::max(c.lb, lbc.lower());
+      }
+    }
+  }
+  if (failed || std::isnan(ub)) {
+    out.L = Interval::empty();
+    return out;
+  }
+  double lo = kInf;
+  std::vector<std::pair<int, long long>> kept;
+  for (const FastCell& c : done) {
+    if (c.lb > ub) continue;
+    lo = std::min(lo, c.lb);
+    kept.emplace_back(c.level, c.k);
+  }
+  // Sort by cell start (k / 2^level).
+  std::sort(kept.begin(), kept.end(), [](const auto& p, const auto& q) {
+    return std::ldexp(static_cast<double>(p.second), -p.first) < std::ldexp(static_cast<double>(q.second), -q.first);
+  });
+  for (const auto& [level, idx] : kept) out.cells.push_back(CellLambda(level, idx));
+  out.L = Interval(lo, ub);
+  return out;
+}
+
+Interval EndiProblem::EncloseL(const IVec& box) const { return EncloseCover(box).L; }
+
+std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
+  const LambdaCover cover = EncloseCover(box);
+  std::vector<IVec> out;
+  if (bounds::IsEmpty(cover.L)) return out;
+  // One gradient box per run of adjacent cells (hull of the per-cell enclosures).
+  const double gap = 1e-12;
+  for (std::size_t i = 0; i < cover.cells.size();) {
+    IVec g = EncloseGradXG(box, cover.cells[i]);
+    std::size_t j = i + 1;
+    while (j < cover.cells.size() && cover.cells[j].lower() <= cover.cells[j - 1].upper() + gap) {
+      const IVec gj = EncloseGradXG(box, cover.cells[j]);
+      for (int r = 0; r < g.size(); ++r) g[r] = boost::numeric::hull(g[r], gj[r]);
+      ++j;
+    }
+    out.push_back(g);
+    i = j;
+  }
+  return out;
+}
+
+// ---- the rest of the Problem interface ------------------------------------------------------------
+
+std::string EndiProblem::description() const {
+  return "ENDI (extended nonholonomic double integrator, theory.md 6.1): x = (phi1, phi2, phi3, eta1, "
+         "eta2), u in U = [-1,1]^2; phi1' = eta1, phi2' = eta2, phi3' = phi1 eta2 - eta1 phi2, "
+         "eta1' = u1, eta2' = u2. CLF (theory.md 6.2): L(x) = min over lambda in [0, 2pi) of "
+         "G(x; lambda) = FTilde(phi; lambda) + 1/2 |eta - kappa(phi; lambda)|^2, FTilde = phi1^2 + "
+         "phi2^2 + 2 phi3^2 - 2 phi3 (phi1 cos lambda + phi2 sin lambda), kappa1 = -2 phi1 + 2 phi3 c + "
+         "4 phi2 phi3 - 2 phi1 phi2 c - 2 phi2^2 s, kappa2 = -2 phi2 + 2 phi3 s - 4 phi1 phi3 + 2 phi1^2 c "
+         "+ 2 phi1 phi2 s (c = cos lambda, s = sin lambda).";
+}
+
+bounds::ProblemDefaults EndiProblem::defaults() const {
+  bounds::ProblemDefaults d;
+  d.S = 1.1445523142259597;  // sqrt(1.31) = |(-1, 0.5, 0.2, 0.1, 0.1)|
+  d.s = 0.4;
+  d.delta = 0.25;
+  d.r = 0.1;
+  d.alpha = 0.1;
+  return d;
+}
+
+Vec EndiProblem::F(const Vec& x, const Vec& u) const {
+  const auto f = endi::Dynamics<double>(ToState(x), {u[0], u[1]});
+  return Eigen::Map<const Vec>(f.data(), 5);
+}
+
+IVec EndiProblem::F(const IVec& x, const IVec& u) const {
+  const auto f = endi::Dynamics<Interval>({x[0], x[1], x[2], x[3], x[4]}, {u[0], u[1]});
+  IVec r(5);
+  for (int i = 0; i < 5; ++i) r[i] = f[i];
+  return r;
+}
+
+bounds::IMat EndiProblem::JacobianFx(const IVec& x, const IVec&) const {
+  bounds::IMat J = bounds::IMat::Constant(5, 5, Interval(0.0));
+  J(0, 3) = Interval(1.0);
+  J(1, 4) = Interval(1.0);
+  J(2, 0) = x[4];
+  J(2, 1) = -x[3];
+  J(2, 3) = -x[1];
+  J(2, 4) = x[0];
+  return J;
+}
+
+bounds::Mat EndiProblem::InputMatrix(const Vec&) const {
+  bounds::Mat B = bounds::Mat::Zero(5, 2);
+  B(3, 0) = 1.0;
+  B(4, 1) = 1.0;
+  return B;
+}
+
+bounds::ClfPoint EndiProblem::EvalL(const Vec& x) const {
+  const endi::State<double> s = ToState(x);
+  const EndiMinimum mm = MinimizeEndiG(s, true, min_type_options().value_rel_tol,
+                                       min_type_options().representatives);
+  bounds::ClfPoint p;
+  p.value = mm.value;
+  p.lambda_minimizers = mm.minimizers;
+  for (double l : mm.minimizers) p.active_gradients.push_back(EvalGradXG(x, l));
+  return p;
+}
+
+double EndiProblem::L(const Vec& x) const { return MinimizeEndiG(ToState(x), false).value; }
+
+Vec EndiProblem::ExactFlow(const Vec& x, const Vec& u, const Vec& q, double t) const {
+  endi::State<double> qs{0, 0, 0, 0, 0};
+  if (q.size() == 5) qs = ToState(q);
+  const auto r = endi::ExactFlow<double>(ToState(x), {u[0], u[1]}, qs, t);
+  return Eigen::Map<const Vec>(r.data(), 5);
+}
+
+Interval EndiProblem::lambda_range() const {
+  return Interval(0.0, (Interval(2.0) * bounds::Pi()).upper());
+}
+
+double EndiProblem::EvalG(const Vec& x, double lambda) const {
+  return endi::G(ToState(x), std::cos(lambda), std::sin(lambda));
+}
+
+Vec EndiProblem::EvalGradXG(const Vec& x, double lambda) const {
+  const auto g = endi::GradXG(ToState(x), std::cos(lambda), std::sin(lambda));
+  return Eigen::Map<const Vec>(g.data(), 5);
+}
+
+double EndiProblem::EvalDGDLambda(const Vec& x, double lambda) const {
+  return endi::DGDLambda(ToState(x), std::cos(lambda), std::sin(lambda));
+}
+
+Interval EndiProblem::EncloseG(const IVec& box, const Interval& lambda) const {
+  const endi::State<Interval> X{box[0], box[1], box[2], box[3], box[4]};
+  return endi::G(X, cos(lambda), sin(lambda));
+}
+
+IVec EndiProblem::EncloseGradXG(const IVec& box, const Interval& lambda) const {
+  const endi::State<Interval> X{box[0], box[1], box[2], box[3], box[4]};
+  const auto g = endi::GradXG(X, cos(lambda), sin(lambda));
+  IVec r(5);
+  for (int i = 0; i < 5; ++i) r[i] = g[i];
+  return r;
+}
+
+Interval EndiProblem::EncloseDGDLambda(const IVec& box, const Interval& lambda) const {
+  const endi::State<Interval> X{box[0], box[1], box[2], box[3], box[4]};
+  return endi::DGDLambda(X, cos(lambda), sin(lambda));
+}
+
+}  // namespace fbv::clf
