@@ -1,12 +1,640 @@
 #include "clf/problem_file.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "bounds/dual.h"
 #include "bounds/errors.h"
+#include "clf/expression.h"
+#include "clf/min_type_problem.h"
+#include "clf/pwa_clf.h"
 
 namespace fbv::clf {
 
-// Stub until the problem-file loader lands (issue 6).
+namespace {
+
+using bounds::Interval;
+using bounds::IVec;
+using bounds::Mat;
+using bounds::Vec;
+using bounds::FastInterval;
+using DualD = bounds::Dual<double, bounds::kDynamic>;
+using DualF = bounds::Dual<FastInterval, bounds::kDynamic>;
+
+// ---- YAML helpers ------------------------------------------------------------------------------
+
+/// Reads YAML nodes of one file and reports errors at their marks.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  SourceLocation At(const YAML::Node& node) const {
+    const YAML::Mark m = node.Mark();
+    SourceLocation w{file_, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
+    return w;
+  }
+  /// Where the text of a scalar starts (after the opening quote of a quoted scalar).
+  SourceLocation TextAt(const YAML::Node& node) const {
+    SourceLocation w = At(node);
+    if (node.Tag() == "!" && w.col > 0) ++w.col;
+    return w;
+  }
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
+    const SourceLocation w = At(node);
+    throw bounds::InputError(file_, w.line, w.col, message);
+  }
+  [[noreturn]] void Fail(const std::string& message) const { throw bounds::InputError(file_, 0, 0, message); }
+
+  const YAML::Node& Scalar(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) Fail(node, what + " must be a single value (a name, number or expression string)");
+    return node;
+  }
+  void Sequence(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence()) Fail(node, what + " must be a list, e.g. [a, b]");
+  }
+  void Map(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsMap()) Fail(node, what + " must be a mapping of keys to values");
+  }
+  /// Rejects keys other than `allowed`.
+  void Keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) const {
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) Fail(kv.first, "keys of " + what + " must be names");
+      const std::string key = kv.first.Scalar();
+      if (allowed.count(key) != 0) continue;
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      Fail(kv.first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
+    }
+  }
+  /// The constant value of an expression node (a number or a constant expression of pi and the
+  /// parameters).
+  Constant ConstantOf(ExpressionCompiler& c, const YAML::Node& node, const std::string& what) const {
+    Scalar(node, what);
+    const auto id = c.Parse(node.Scalar(), TextAt(node));
+    const Constant* k = c.ConstantValue(id);
+    if (k == nullptr) Fail(node, what + " must be a constant (numbers, pi and parameters only)");
+    return *k;
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+// ---- the parts of a problem file ---------------------------------------------------------------
+
+/// Everything about the system: names, U, parameters, f compiled over (x, u), defaults.
+struct FileSystem {
+  std::string name, file, text;  // text: human-readable summary for description()
+  std::vector<std::string> state, input;
+  std::vector<std::pair<std::string, Constant>> parameters;
+  std::vector<Interval> input_box;
+  bounds::ProblemDefaults defaults;
+  Program f;  // inputs (x, u), outputs f_1..f_n
+  bool control_affine = false;
+  int n() const { return static_cast<int>(state.size()); }
+  int m() const { return static_cast<int>(input.size()); }
+};
+
+template <typename T>
+std::vector<T>& Work() {
+  thread_local std::vector<T> work;
+  return work;
+}
+
+/// The bounds::Problem members about the system, shared by the three CLF kinds.
+template <typename Base>
+class FileDynamics : public Base {
+ public:
+  explicit FileDynamics(FileSystem sys, std::string clf_text)
+      : sys_(std::move(sys)), clf_text_(std::move(clf_text)) {}
+
+  std::string name() const override { return sys_.name; }
+  std::string description() const override { return sys_.text + "\n" + clf_text_; }
+  int n() const override { return sys_.n(); }
+  int m() const override { return sys_.m(); }
+  const std::vector<Interval>& input_box() const override { return sys_.input_box; }
+  bool control_affine() const override { return sys_.control_affine; }
+  bounds::ProblemDefaults defaults() const override { return sys_.defaults; }
+
+  Vec F(const Vec& x, const Vec& u) const override {
+    const int n = sys_.n(), m = sys_.m();
+    thread_local std::vector<double> in;
+    in.resize(static_cast<std::size_t>(n + m));
+    for (int i = 0; i < n; ++i) in[i] = x[i];
+    for (int j = 0; j < m; ++j) in[n + j] = u[j];
+    Vec out(n);
+    sys_.f.Eval(in.data(), out.data(), Work<double>());
+    return out;
+  }
+  IVec F(const IVec& x, const IVec& u) const override {
+    const int n = sys_.n(), m = sys_.m();
+    IVec out(n);
+    bounds::UpwardScope upward;
+    thread_local std::vector<FastInterval> in, res;
+    in.resize(static_cast<std::size_t>(n + m));
+    res.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) in[i] = bounds::ToFast(x[i]);
+    for (int j = 0; j < m; ++j) in[n + j] = bounds::ToFast(u[j]);
+    sys_.f.Eval(in.data(), res.data(), Work<FastInterval>());
+    for (int i = 0; i < n; ++i) out[i] = bounds::ToInterval(res[i]);
+    return out;
+  }
+  bounds::IMat JacobianFx(const IVec& x, const IVec& u) const override {
+    const int n = sys_.n(), m = sys_.m();
+    bounds::IMat J = bounds::IMat::Constant(n, n, Interval(0.0));
+    bounds::UpwardScope upward;
+    std::vector<DualF> in(static_cast<std::size_t>(n + m)), res(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(x[i]), i, n);
+    for (int j = 0; j < m; ++j) in[n + j] = DualF(bounds::ToFast(u[j]));
+    sys_.f.Eval(in.data(), res.data(), Work<DualF>());
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < static_cast<int>(res[k].d.size()) && i < n; ++i) J(k, i) = bounds::ToInterval(res[k].d[i]);
+    return J;
+  }
+  Mat InputMatrix(const Vec& x) const override {
+    if (!sys_.control_affine) return Base::InputMatrix(x);
+    const int n = sys_.n(), m = sys_.m();
+    std::vector<DualD> in(static_cast<std::size_t>(n + m)), res(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) in[i] = DualD(x[i]);
+    for (int j = 0; j < m; ++j) in[n + j] = DualD::Variable(0.0, j, m);
+    sys_.f.Eval(in.data(), res.data(), Work<DualD>());
+    Mat G = Mat::Zero(n, m);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < static_cast<int>(res[k].d.size()) && j < m; ++j) G(k, j) = res[k].d[j];
+    return G;
+  }
+
+ protected:
+  FileSystem sys_;
+  std::string clf_text_;
+};
+
+/// clf: {expression: ...}: L(x) given directly.
+class ExpressionClfProblem final : public FileDynamics<bounds::Problem> {
+ public:
+  ExpressionClfProblem(FileSystem sys, std::string clf_text, Program L)
+      : FileDynamics(std::move(sys), std::move(clf_text)), L_(std::move(L)) {}
+
+  bounds::ClfPoint EvalL(const Vec& x) const override {
+    const int n = sys_.n();
+    std::vector<DualD> in(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) in[i] = DualD::Variable(x[i], i, n);
+    DualD out;
+    L_.Eval(in.data(), &out, Work<DualD>());
+    bounds::ClfPoint r;
+    r.value = out.v;
+    Vec g = Vec::Zero(n);
+    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    r.active_gradients.push_back(g);
+    return r;
+  }
+  double L(const Vec& x) const override {
+    double out = 0.0;
+    L_.Eval(x.data(), &out, Work<double>());
+    return out;
+  }
+  Interval EncloseL(const IVec& box) const override {
+    bounds::UpwardScope upward;
+    thread_local std::vector<FastInterval> in;
+    in.resize(static_cast<std::size_t>(box.size()));
+    for (int i = 0; i < box.size(); ++i) in[i] = bounds::ToFast(box[i]);
+    FastInterval out;
+    L_.Eval(in.data(), &out, Work<FastInterval>());
+    return bounds::ToInterval(out);
+  }
+  std::vector<IVec> EncloseGradients(const IVec& box) const override {
+    const int n = sys_.n();
+    IVec g = IVec::Constant(n, Interval(0.0));
+    bounds::UpwardScope upward;
+    std::vector<DualF> in(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(box[i]), i, n);
+    DualF out;
+    L_.Eval(in.data(), &out, Work<DualF>());
+    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    return {g};
+  }
+
+ private:
+  Program L_;  // inputs x
+};
+
+/// clf: {min_over: ..., expression: G}: L(x) = min over lambda of G(x; lambda).
+class MinClfProblem final : public FileDynamics<MinTypeProblem> {
+ public:
+  MinClfProblem(FileSystem sys, std::string clf_text, Program G, Interval range, bool periodic)
+      : FileDynamics(std::move(sys), std::move(clf_text)), G_(std::move(G)), range_(range), periodic_(periodic) {}
+
+  Interval lambda_range() const override { return range_; }
+  bool lambda_periodic() const override { return periodic_; }
+
+  double EvalG(const Vec& x, double lambda) const override {
+    const int n = sys_.n();
+    thread_local std::vector<double> in;
+    in.resize(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = x[i];
+    in[n] = lambda;
+    double out = 0.0;
+    G_.Eval(in.data(), &out, Work<double>());
+    return out;
+  }
+  Vec EvalGradXG(const Vec& x, double lambda) const override {
+    const int n = sys_.n();
+    std::vector<DualD> in(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = DualD::Variable(x[i], i, n);
+    in[n] = DualD(lambda);
+    DualD out;
+    G_.Eval(in.data(), &out, Work<DualD>());
+    Vec g = Vec::Zero(n);
+    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    return g;
+  }
+  double EvalDGDLambda(const Vec& x, double lambda) const override {
+    using D1 = bounds::Dual<double, 1>;
+    const int n = sys_.n();
+    thread_local std::vector<D1> in;
+    in.resize(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = D1(x[i]);
+    in[n] = D1::Variable(lambda, 0);
+    D1 out;
+    G_.Eval(in.data(), &out, Work<D1>());
+    return out.d[0];
+  }
+  Interval EncloseG(const IVec& box, const Interval& lambda) const override {
+    const int n = sys_.n();
+    bounds::UpwardScope upward;
+    thread_local std::vector<FastInterval> in;
+    in.resize(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = bounds::ToFast(box[i]);
+    in[n] = bounds::ToFast(lambda);
+    FastInterval out;
+    G_.Eval(in.data(), &out, Work<FastInterval>());
+    return bounds::ToInterval(out);
+  }
+  IVec EncloseGradXG(const IVec& box, const Interval& lambda) const override {
+    const int n = sys_.n();
+    IVec g = IVec::Constant(n, Interval(0.0));
+    bounds::UpwardScope upward;
+    std::vector<DualF> in(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(box[i]), i, n);
+    in[n] = DualF(bounds::ToFast(lambda));
+    DualF out;
+    G_.Eval(in.data(), &out, Work<DualF>());
+    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    return g;
+  }
+  Interval EncloseDGDLambda(const IVec& box, const Interval& lambda) const override {
+    using D1 = bounds::Dual<FastInterval, 1>;
+    const int n = sys_.n();
+    bounds::UpwardScope upward;
+    thread_local std::vector<D1> in;
+    in.resize(static_cast<std::size_t>(n + 1));
+    for (int i = 0; i < n; ++i) in[i] = D1(bounds::ToFast(box[i]));
+    in[n] = D1::Variable(bounds::ToFast(lambda), 0);
+    D1 out;
+    G_.Eval(in.data(), &out, Work<D1>());
+    return bounds::ToInterval(out.d[0]);
+  }
+
+ private:
+  Program G_;  // inputs (x, lambda)
+  Interval range_;
+  bool periodic_;
+};
+
+/// clf: {piecewise_affine: mesh.txt}.
+class PwaClfProblem final : public FileDynamics<bounds::Problem> {
+ public:
+  PwaClfProblem(FileSystem sys, std::string clf_text, PwaClf L)
+      : FileDynamics(std::move(sys), std::move(clf_text)), L_(std::move(L)) {}
+  bounds::ClfPoint EvalL(const Vec& x) const override { return L_.Eval(x); }
+  Interval EncloseL(const IVec& box) const override { return L_.Enclose(box); }
+  std::vector<IVec> EncloseGradients(const IVec& box) const override { return L_.EncloseGradients(box); }
+
+ private:
+  PwaClf L_;
+};
+
+// ---- loading -----------------------------------------------------------------------------------
+
+std::string FormatConstant(const Constant& c) {
+  std::ostringstream s;
+  s.precision(17);
+  s << c.nearest;
+  return s.str();
+}
+
+/// Declares the state (and optionally input / lambda) names and the parameters in a compiler.
+void DeclareNames(ExpressionCompiler& c, const Reader& r, const YAML::Node& state,
+                  const YAML::Node* input, const FileSystem& sys, const YAML::Node& params) {
+  for (std::size_t i = 0; i < state.size(); ++i) c.DeclareInput(sys.state[i], r.At(state[i]));
+  if (input != nullptr)
+    for (std::size_t j = 0; j < input->size(); ++j) c.DeclareInput(sys.input[j], r.At((*input)[j]));
+  if (!params) return;
+  std::size_t k = 0;
+  for (const auto& kv : params) {
+    c.DefineConstant(sys.parameters[k].first, sys.parameters[k].second, r.At(kv.first));
+    ++k;
+  }
+}
+
+std::vector<std::string> ReadNames(const Reader& r, const YAML::Node& node, const std::string& what) {
+  r.Sequence(node, what);
+  std::vector<std::string> names;
+  for (const auto& item : node) names.push_back(r.Scalar(item, "each entry of " + what).Scalar());
+  return names;
+}
+
+/// Rejects a CLF that is not positive definite: L(0) must be 0 (its enclosure at the point 0
+/// must contain 0) and L must be > 0 at sampled nonzero states of the ball of radius S.
+void CheckPositiveDefinite(const bounds::Problem& p, const Reader& r, const YAML::Node& where) {
+  const int n = p.n();
+  const Interval L0 = p.EncloseL(IVec::Constant(n, Interval(0.0)));
+  if (!bounds::IsFinite(L0))
+    r.Fail(where, "the CLF is undefined at the origin (its enclosure at x = 0 is not finite)");
+  if (!(L0.lower() <= 0.0 && 0.0 <= L0.upper())) {
+    std::ostringstream s;
+    s.precision(15);
+    s << "the CLF is not positive definite: L(0) = " << bounds::Mid(L0) << " != 0";
+    r.Fail(where, s.str());
+  }
+  const double S = p.defaults().S;
+  std::mt19937_64 rng(20260514);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<Vec> samples;
+  for (int i = 0; i < n; ++i)
+    for (double scale : {1.0, -1.0, 1e-3, -1e-3, 0.5, -0.5}) samples.push_back(Vec::Unit(n, i) * (scale * S));
+  for (int k = 0; k < 400; ++k) {
+    Vec g(n);
+    for (int i = 0; i < n; ++i) g[i] = normal(rng);
+    const double norm = g.norm();
+    if (!(norm > 0.0)) continue;
+    const double radius = S * std::pow(uniform(rng), 1.0 / n);
+    samples.push_back(g * (std::max(radius, 1e-3 * S) / norm));
+  }
+  for (const Vec& x : samples) {
+    const double v = p.L(x);
+    if (v > 0.0) continue;
+    std::ostringstream s;
+    s.precision(6);
+    s << "the CLF is not positive definite: L(x) = " << v << (std::isnan(v) ? " (undefined)" : " <= 0")
+      << " at x = (";
+    for (int i = 0; i < n; ++i) s << (i ? ", " : "") << x[i];
+    s << "), |x| = " << x.norm() << " <= S = " << S;
+    r.Fail(where, s.str());
+  }
+}
+
+std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string& path) {
+  const Reader r(path);
+  if (!root.IsMap()) {
+    if (!root || root.IsNull()) r.Fail("empty problem file");
+    r.Fail(root, "a problem file must be a mapping (name:, state:, input:, ...)");
+  }
+  r.Keys(root, {"name", "description", "state", "input", "input_box", "parameters", "dynamics", "clf", "defaults"},
+         "the problem file");
+  const auto require = [&](const char* key) {
+    const YAML::Node node = root[key];
+    if (!node) r.Fail(root, std::string("missing key '") + key + "'");
+    return node;
+  };
+
+  FileSystem sys;
+  sys.file = path;
+  sys.name = root["name"] ? r.Scalar(root["name"], "name").Scalar()
+                          : std::filesystem::path(path).stem().string();
+  const YAML::Node state = require("state"), input = require("input");
+  sys.state = ReadNames(r, state, "state");
+  sys.input = ReadNames(r, input, "input");
+  if (sys.state.empty()) r.Fail(state, "the state must have at least one component");
+  if (sys.input.empty()) r.Fail(input, "the input must have at least one component");
+
+  // Parameters: constants of earlier parameters and pi, in file order.
+  const YAML::Node params = root["parameters"];
+  {
+    ExpressionCompiler pc;
+    if (params) {
+      r.Map(params, "parameters");
+      for (const auto& kv : params) {
+        const std::string pname = r.Scalar(kv.first, "a parameter name").Scalar();
+        const Constant value = r.ConstantOf(pc, kv.second, "parameter '" + pname + "'");
+        pc.DefineConstant(pname, value, r.At(kv.first));
+        sys.parameters.emplace_back(pname, value);
+      }
+    }
+  }
+
+  // Input box: one [lower, upper] per input, constant ends, lower <= upper, exactly representable.
+  const YAML::Node ubox = root["input_box"];
+  if (!ubox) {
+    r.Fail(root, "missing key 'input_box': the input set U must be a box, one [lower, upper] per input");
+  }
+  if (!ubox.IsSequence())
+    r.Fail(ubox, "the input set must be a box: input_box is a list of [lower, upper], one per input");
+  if (ubox.size() != sys.input.size())
+    r.Fail(ubox, "input_box has " + std::to_string(ubox.size()) + " intervals but there are " +
+                     std::to_string(sys.input.size()) + " inputs");
+  {
+    ExpressionCompiler bc;
+    for (std::size_t k = 0; k < sys.parameters.size(); ++k)
+      bc.DefineConstant(sys.parameters[k].first, sys.parameters[k].second, {});
+    for (const auto& item : ubox) {
+      if (!item.IsSequence() || item.size() != 2)
+        r.Fail(item, "the input set must be a box: each entry of input_box must be [lower, upper]");
+      const Constant lo = r.ConstantOf(bc, item[0], "an input bound");
+      const Constant hi = r.ConstantOf(bc, item[1], "an input bound");
+      for (const Constant* c : {&lo, &hi})
+        if (c->enclosure.lower() != c->enclosure.upper())
+          r.Fail(item, "input bound " + FormatConstant(*c) +
+                           " is not exactly representable in binary; scale the input so that U has dyadic ends");
+      if (!(lo.nearest <= hi.nearest))
+        r.Fail(item, "empty input interval [" + FormatConstant(lo) + ", " + FormatConstant(hi) + "]");
+      sys.input_box.emplace_back(lo.nearest, hi.nearest);
+    }
+  }
+
+  // Dynamics f(x, u).
+  const YAML::Node dyn = require("dynamics");
+  r.Sequence(dyn, "dynamics");
+  if (dyn.size() != sys.state.size())
+    r.Fail(dyn, "dynamics has " + std::to_string(dyn.size()) + " components but the state has " +
+                    std::to_string(sys.state.size()));
+  {
+    ExpressionCompiler fc;
+    DeclareNames(fc, r, state, &input, sys, params);
+    std::vector<ExpressionCompiler::NodeId> outs;
+    for (const auto& item : dyn) outs.push_back(fc.Parse(r.Scalar(item, "each component of dynamics").Scalar(), r.TextAt(item)));
+    sys.f = fc.Compile(outs);
+    std::vector<bool> umask(sys.state.size() + sys.input.size(), false);
+    for (std::size_t j = 0; j < sys.input.size(); ++j) umask[sys.state.size() + j] = true;
+    const std::vector<int> deg = sys.f.DegreeIn(umask);
+    sys.control_affine = std::all_of(deg.begin(), deg.end(), [](int d) { return d <= 1; });
+  }
+
+  // Defaults.
+  if (const YAML::Node d = root["defaults"]) {
+    r.Map(d, "defaults");
+    r.Keys(d, {"S", "s", "delta", "r", "alpha"}, "defaults");
+    ExpressionCompiler dc;
+    for (const auto& [pname, value] : sys.parameters) dc.DefineConstant(pname, value, {});
+    const std::pair<const char*, double*> fields[] = {{"S", &sys.defaults.S}, {"s", &sys.defaults.s},
+                                                      {"delta", &sys.defaults.delta}, {"r", &sys.defaults.r},
+                                                      {"alpha", &sys.defaults.alpha}};
+    for (const auto& [key, dst] : fields) {
+      if (!d[key]) continue;
+      const Constant c = r.ConstantOf(dc, d[key], std::string("defaults.") + key);
+      if (!(c.nearest > 0.0)) r.Fail(d[key], std::string("defaults.") + key + " must be positive");
+      *dst = c.nearest;
+    }
+    if (!(sys.defaults.s < sys.defaults.S))
+      r.Fail(d, "defaults: the target radius s must be smaller than the starting radius S");
+  }
+
+  // Human-readable summary.
+  {
+    std::ostringstream s;
+    s << "x = (" << Join(sys.state, ", ") << "), u = (" << Join(sys.input, ", ") << ") in U = ";
+    for (std::size_t j = 0; j < sys.input_box.size(); ++j)
+      s << (j ? " x " : "") << "[" << sys.input_box[j].lower() << ", " << sys.input_box[j].upper() << "]";
+    for (std::size_t i = 0; i < sys.state.size(); ++i) s << "\n" << sys.state[i] << "' = " << dyn[i].Scalar();
+    if (!sys.parameters.empty()) {
+      s << "\nparameters:";
+      for (const auto& [pname, value] : sys.parameters) s << " " << pname << " = " << FormatConstant(value);
+    }
+    s << "\n(problem file " << path << (sys.control_affine ? "; control-affine)" : "; not control-affine)");
+    sys.text = s.str();
+  }
+
+  // CLF.
+  const YAML::Node clf = require("clf");
+  r.Map(clf, "clf");
+  r.Keys(clf, {"expression", "min_over", "let", "piecewise_affine"}, "clf");
+  std::unique_ptr<bounds::Problem> problem;
+  if (const YAML::Node pwa = clf["piecewise_affine"]) {
+    if (clf["expression"] || clf["min_over"] || clf["let"])
+      r.Fail(pwa, "clf: piecewise_affine cannot be combined with expression, min_over or let");
+    const std::string mesh_name = r.Scalar(pwa, "clf.piecewise_affine").Scalar();
+    std::filesystem::path mesh_path(mesh_name);
+    if (mesh_path.is_relative()) mesh_path = std::filesystem::path(path).parent_path() / mesh_path;
+    if (!std::ifstream(mesh_path).good())
+      r.Fail(pwa, "cannot open the piecewise-affine mesh file '" + mesh_path.string() + "'");
+    PwaClf L = PwaClf::FromFile(mesh_path.string());
+    if (L.dim() != sys.n())
+      r.Fail(pwa, "the mesh has dimension " + std::to_string(L.dim()) + " but the state has " +
+                      std::to_string(sys.n()) + " components");
+    std::ostringstream s;
+    s << "L = piecewise affine on a Delaunay triangulation of " << L.vertices().size() << " vertices ("
+      << L.simplices().size() << " simplices, mesh " << mesh_name << "), Lip_L = " << L.LipschitzConstant().upper();
+    problem = std::make_unique<PwaClfProblem>(std::move(sys), s.str(), std::move(L));
+  } else {
+    const YAML::Node expr = clf["expression"];
+    if (!expr) r.Fail(clf, "clf needs 'expression' (or 'piecewise_affine')");
+    ExpressionCompiler lc;
+    DeclareNames(lc, r, state, nullptr, sys, params);
+    const YAML::Node min_over = clf["min_over"];
+    std::string lambda_name;
+    Interval range;
+    Constant lo, hi;
+    if (min_over) {
+      r.Map(min_over, "clf.min_over");
+      r.Keys(min_over, {"name", "range", "periodic"}, "clf.min_over");
+      if (!min_over["name"]) r.Fail(min_over, "clf.min_over needs 'name' (the minimisation variable)");
+      if (!min_over["range"]) r.Fail(min_over, "clf.min_over needs 'range: [lower, upper]'");
+      lambda_name = r.Scalar(min_over["name"], "clf.min_over.name").Scalar();
+      lc.DeclareInput(lambda_name, r.At(min_over["name"]));
+      const YAML::Node rn = min_over["range"];
+      if (!rn.IsSequence() || rn.size() != 2) r.Fail(rn, "clf.min_over.range must be [lower, upper]");
+      ExpressionCompiler rc;
+      for (const auto& [pname, value] : sys.parameters) rc.DefineConstant(pname, value, {});
+      lo = r.ConstantOf(rc, rn[0], "the lower end of the lambda range");
+      hi = r.ConstantOf(rc, rn[1], "the upper end of the lambda range");
+      if (!(lo.enclosure.upper() < hi.enclosure.lower()))
+        r.Fail(rn, "empty lambda range [" + FormatConstant(lo) + ", " + FormatConstant(hi) +
+                       "]: the lower end must be smaller than the upper end");
+      range = Interval(lo.enclosure.lower(), hi.enclosure.upper());
+    }
+    std::vector<std::string> lets;
+    if (const YAML::Node let = clf["let"]) {
+      r.Map(let, "clf.let");
+      for (const auto& kv : let) {
+        const std::string lname = r.Scalar(kv.first, "a let name").Scalar();
+        const auto id = lc.Parse(r.Scalar(kv.second, "let '" + lname + "'").Scalar(), r.TextAt(kv.second));
+        lc.DefineAlias(lname, id, r.At(kv.first));
+        lets.push_back(lname + " = " + kv.second.Scalar());
+      }
+    }
+    const std::string text = r.Scalar(expr, "clf.expression").Scalar();
+    const Program prog = lc.Compile({lc.Parse(text, r.TextAt(expr))});
+    std::string clf_text = "L(x) = ";
+    if (min_over) {
+      // Periodic when lambda enters only through sin and cos and the range is one period 2 pi.
+      bool periodic = min_over["periodic"] ? min_over["periodic"].as<bool>(false) : false;
+      if (!min_over["periodic"]) {
+        const Interval width = hi.enclosure - lo.enclosure;
+        const Interval two_pi = Interval(2.0) * bounds::Pi();
+        const bool one_period = width.lower() <= two_pi.upper() && two_pi.lower() <= width.upper();
+        bool only_trig = true;
+        const std::int32_t lam_slot = sys.n();
+        for (const Instruction& ins : prog.code()) {
+          const bool binary = ins.op == OpCode::kAdd || ins.op == OpCode::kSub || ins.op == OpCode::kMul ||
+                              ins.op == OpCode::kDiv || ins.op == OpCode::kMin || ins.op == OpCode::kMax;
+          const bool reads = ins.a == lam_slot || (binary && ins.b == lam_slot);
+          if (reads && ins.op != OpCode::kSin && ins.op != OpCode::kCos) only_trig = false;
+        }
+        for (std::int32_t o : prog.outputs())
+          if (o == lam_slot) only_trig = false;
+        periodic = one_period && only_trig;
+      }
+      clf_text += "min over " + lambda_name + " in [" + min_over["range"][0].Scalar() + ", " + min_over["range"][1].Scalar() + "] of G, G = " + text;
+      if (!lets.empty()) clf_text += " with " + Join(lets, ", ");
+      if (periodic) clf_text += " (periodic in " + lambda_name + ")";
+      problem = std::make_unique<MinClfProblem>(std::move(sys), clf_text, prog, range, periodic);
+    } else {
+      clf_text += text;
+      if (!lets.empty()) clf_text += " with " + Join(lets, ", ");
+      problem = std::make_unique<ExpressionClfProblem>(std::move(sys), clf_text, prog);
+    }
+  }
+  CheckPositiveDefinite(*problem, r, clf);
+  return problem;
+}
+
+}  // namespace
+
+std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw bounds::InputError(path, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
+  }
+  try {
+    return Load(root, path);
+  } catch (const YAML::Exception& e) {
+    throw bounds::InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+}
+
 std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path) {
-  throw bounds::InputError(path, 0, 0, "problem files are not supported by this build yet");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw bounds::InputError(path, 0, 0, "cannot open the problem file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return LoadProblemText(buf.str(), path);
 }
 
 }  // namespace fbv::clf

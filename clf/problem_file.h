@@ -12,6 +12,32 @@ namespace fbv::clf {
 /// Loads and compiles the problem file at `path`. Throws bounds::InputError naming file, line and
 /// column for every defect (syntax, unknown names, dimensions, non-box input set, empty lambda
 /// range, non-finite literals, a CLF that is not positive definite).
+///
+/// File format (YAML; every expression follows the grammar of clf/expression.h):
+///
+///     name: pendulum                       # optional (default: the file name)
+///     state: [x1, x2]                      # state names, n >= 1
+///     input: [u]                           # input names, m >= 1
+///     input_box: [[-1, 1]]                 # U, one [lower, upper] per input (dyadic ends)
+///     parameters: {a: 0.5}                 # constants (may use pi and earlier parameters)
+///     dynamics: [x2, -a*sin(x1) + u]       # f(x, u), one expression per state
+///     clf:                                 # one of three forms:
+///       expression: x1^2 + x1*x2 + x2^2    #  (1) L(x)
+///       # min_over: {name: lam, range: [0, 2*pi]}   (2) L(x) = min over lam of expression,
+///       # let: {c: cos(lam)}                            with optional let-bound names
+///       # piecewise_affine: mesh.txt                  (3) a PWA CLF (clf/pwa_clf.h); the path
+///                                          #     is relative to the problem file
+///     defaults: {S: 1.0, s: 0.4, delta: 0.1, r: 0.1, alpha: 0.1}   # optional
+///
+/// The result is a complete bounds::Problem: f over double and intervals, JacobianFx through
+/// forward-mode duals, InputMatrix when f is affine in u (detected structurally), and L with its
+/// Clarke-gradient enclosures (min-type CLFs through clf::MinTypeProblem). Positive
+/// definiteness is checked on load: L(0) = 0 (rigorously: 0 lies in the enclosure of L at the
+/// point 0) and L > 0 at 400+ sampled nonzero states of the ball of radius S.
 std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path);
+
+/// As LoadProblemFile, from the text of a file; `path` names it in messages and locates files
+/// it references (piecewise_affine meshes).
+std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path);
 
 }  // namespace fbv::clf

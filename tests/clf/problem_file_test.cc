@@ -1,0 +1,310 @@
+#include "clf/problem_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <string>
+
+#include "bounds/errors.h"
+#include "clf/endi_problem.h"
+#include "clf/registry.h"
+
+namespace fbv::clf {
+namespace {
+
+using bounds::Interval;
+using bounds::IVec;
+using bounds::Vec;
+
+const std::string kExamples = std::string(FBV_SOURCE_DIR) + "/examples/";
+
+const char* kPendulum = R"(name: pendulum
+state: [x1, x2]
+input: [u]
+input_box: [[-1, 1]]
+parameters: {a: 0.5}
+dynamics:
+  - x2
+  - -a*sin(x1) + u
+clf:
+  expression: x1^2 + x1*x2 + x2^2
+defaults: {S: 1.0, s: 0.4, delta: 0.1}
+)";
+
+/// Replaces the first occurrence of `from` in `text` (which must occur).
+std::string Edit(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+/// Expects loading `text` to throw InputError "bad.yaml:LINE:COL: ..." matching `pattern`
+/// (line/col 0: not checked).
+void ExpectInputError(const std::string& text, int line, int col, const std::string& pattern) {
+  try {
+    LoadProblemText(text, "bad.yaml");
+    ADD_FAILURE() << "no error for:\n" << text;
+  } catch (const bounds::InputError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml") << e.what();
+    if (line > 0) EXPECT_EQ(e.line(), line) << e.what();
+    if (col > 0) EXPECT_EQ(e.col(), col) << e.what();
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+  }
+}
+
+bool Contains(const Interval& x, double v) { return x.lower() <= v && v <= x.upper(); }
+
+IVec Box(const Vec& c, double r) {
+  IVec b(c.size());
+  for (int i = 0; i < c.size(); ++i) b[i] = Interval(c[i] - r, c[i] + r);
+  return b;
+}
+IVec Point(const Vec& c) { return Box(c, 0.0); }
+
+TEST(ProblemFileTest, PendulumFromTheIssue) {
+  const auto p = LoadProblemText(kPendulum, "pendulum.yaml");
+  EXPECT_EQ(p->name(), "pendulum");
+  EXPECT_EQ(p->n(), 2);
+  EXPECT_EQ(p->m(), 1);
+  ASSERT_EQ(p->input_box().size(), 1u);
+  EXPECT_EQ(p->input_box()[0].lower(), -1.0);
+  EXPECT_EQ(p->input_box()[0].upper(), 1.0);
+  EXPECT_TRUE(p->control_affine());
+  EXPECT_EQ(p->defaults().S, 1.0);
+  EXPECT_EQ(p->defaults().s, 0.4);
+  EXPECT_EQ(p->defaults().delta, 0.1);
+  EXPECT_EQ(p->defaults().alpha, bounds::ProblemDefaults{}.alpha);
+  EXPECT_NE(p->description().find("x2' = -a*sin(x1) + u"), std::string::npos) << p->description();
+
+  const Vec x(Vec{{0.3, -0.7}}), u(Vec{{0.25}});
+  const Vec f = p->F(x, u);
+  EXPECT_EQ(f[0], -0.7);
+  EXPECT_DOUBLE_EQ(f[1], -0.5 * std::sin(0.3) + 0.25);
+  const IVec fi = p->F(Box(x, 1e-3), Point(u));
+  EXPECT_TRUE(Contains(fi[0], f[0]) && Contains(fi[1], f[1]));
+  EXPECT_LT(bounds::Width(fi[1]), 2e-3);
+
+  const bounds::IMat J = p->JacobianFx(Box(x, 1e-3), Point(u));
+  EXPECT_EQ(J(0, 0).lower(), 0.0);
+  EXPECT_EQ(J(0, 1).lower(), 1.0);
+  EXPECT_EQ(J(0, 1).upper(), 1.0);
+  EXPECT_TRUE(Contains(J(1, 0), -0.5 * std::cos(0.3)));
+  EXPECT_EQ(J(1, 1).upper(), 0.0);
+  const bounds::Mat G = p->InputMatrix(x);
+  EXPECT_EQ(G(0, 0), 0.0);
+  EXPECT_EQ(G(1, 0), 1.0);
+
+  const bounds::ClfPoint L = p->EvalL(x);
+  EXPECT_DOUBLE_EQ(L.value, 0.09 - 0.21 + 0.49);
+  EXPECT_DOUBLE_EQ(p->L(x), L.value);
+  ASSERT_EQ(L.active_gradients.size(), 1u);
+  EXPECT_DOUBLE_EQ(L.active_gradients[0][0], 2 * 0.3 - 0.7);
+  EXPECT_DOUBLE_EQ(L.active_gradients[0][1], 0.3 - 1.4);
+  const Interval Li = p->EncloseL(Box(x, 0.01));
+  EXPECT_TRUE(Contains(Li, L.value));
+  const auto grads = p->EncloseGradients(Box(x, 0.01));
+  ASSERT_EQ(grads.size(), 1u);
+  EXPECT_TRUE(Contains(grads[0][0], -0.1) && Contains(grads[0][1], -1.1));
+  const Interval dini = p->EncloseDini(Box(x, 0.01), Point(u));
+  const double dini_true = L.active_gradients[0].dot(f);
+  EXPECT_TRUE(Contains(dini, dini_true));
+}
+
+TEST(ProblemFileTest, ExamplesLoadFromDisk) {
+  for (const char* name : {"pendulum.yaml", "endi.yaml", "ni.yaml", "pwa2d.yaml", "pwa3d.yaml"}) {
+    const auto p = MakeProblem(kExamples + name);
+    EXPECT_GT(p->n(), 0) << name;
+    EXPECT_FALSE(p->description().empty());
+  }
+}
+
+TEST(ProblemFileTest, NonDyadicParametersAreEnclosed) {
+  const auto p = LoadProblemText(Edit(kPendulum, "a: 0.5", "a: 0.1"), "p.yaml");
+  // f2 at x1 = pi/2 exactly representable? Use x1 = 1: -0.1 sin(1) must be enclosed with width > 0.
+  const IVec f = p->F(Point(Vec{{1.0, 0.0}}), Point(Vec{{0.0}}));
+  EXPECT_LT(f[1].lower(), f[1].upper());
+  EXPECT_TRUE(Contains(f[1], -0.1 * std::sin(1.0)));
+}
+
+TEST(ProblemFileTest, ControlAffineIsDetectedFromTheExpressions) {
+  EXPECT_TRUE(LoadProblemText(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + u*cos(x1)/(2 + x2^2)"), "p.yaml")
+                  ->control_affine());
+  const auto p = LoadProblemText(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + u^3"), "p.yaml");
+  EXPECT_FALSE(p->control_affine());
+  EXPECT_THROW(p->InputMatrix(Vec::Zero(2)), std::logic_error);
+  EXPECT_FALSE(LoadProblemText(Edit(kPendulum, "-a*sin(x1) + u", "sin(u)"), "p.yaml")->control_affine());
+}
+
+TEST(ProblemFileTest, InputMatrixOfAffineDynamics) {
+  const auto p = LoadProblemText(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + u*cos(x1)"), "p.yaml");
+  const bounds::Mat G = p->InputMatrix(Vec{{0.4, 2.0}});
+  EXPECT_EQ(G(0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(G(1, 0), std::cos(0.4));
+}
+
+// ---- ENDI and NI as files against the built-in problems -----------------------------------------
+
+TEST(ProblemFileTest, EndiFileMatchesBuiltin) {
+  const auto file = LoadProblemFile(kExamples + "endi.yaml");
+  const EndiProblem builtin;
+  EXPECT_EQ(file->n(), 5);
+  EXPECT_EQ(file->m(), 2);
+  EXPECT_TRUE(file->control_affine());
+  EXPECT_DOUBLE_EQ(file->defaults().S, builtin.defaults().S);
+  EXPECT_EQ(file->defaults().delta, builtin.defaults().delta);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> N;
+  for (int k = 0; k < 60; ++k) {
+    Vec x(5), u(2);
+    for (int i = 0; i < 5; ++i) x[i] = N(rng) * 0.6;
+    u << std::tanh(N(rng)), std::tanh(N(rng));
+    const double a = file->L(x), b = builtin.L(x);
+    EXPECT_NEAR(a, b, 1e-9 * (1 + std::abs(b))) << k;
+    EXPECT_NEAR(file->EvalL(x).value, b, 1e-9 * (1 + std::abs(b)));
+    EXPECT_EQ(file->F(x, u), builtin.F(x, u));
+    EXPECT_EQ(file->InputMatrix(x), builtin.InputMatrix(x));
+    // Enclosures of each contain the other's point values.
+    const IVec box = Box(x, 1e-3);
+    const Interval ef = file->EncloseL(box), eb = builtin.EncloseL(box);
+    ASSERT_TRUE(bounds::IsFinite(ef) && bounds::IsFinite(eb));
+    EXPECT_TRUE(Contains(ef, b)) << k << ": [" << ef.lower() << ", " << ef.upper() << "] vs " << b;
+    EXPECT_TRUE(Contains(eb, a));
+    EXPECT_LT(bounds::Width(ef), 0.2 * (1 + std::abs(b)));
+    // Gradients: the built-in's active gradients lie in the file problem's gradient enclosures.
+    const auto gf = file->EncloseGradients(box);
+    for (const Vec& g : builtin.EvalL(x).active_gradients) {
+      bool inside = false;
+      for (const IVec& G : gf) {
+        bool all = true;
+        for (int i = 0; i < 5; ++i) all = all && Contains(G[i], g[i]);
+        inside = inside || all;
+      }
+      EXPECT_TRUE(inside) << k;
+    }
+    const bounds::IMat Jf = file->JacobianFx(box, Point(u)), Jb = builtin.JacobianFx(box, Point(u));
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        EXPECT_TRUE(Contains(Jf(i, j), bounds::Mid(Jb(i, j))) && Contains(Jb(i, j), bounds::Mid(Jf(i, j))));
+  }
+}
+
+TEST(ProblemFileTest, NiFileMatchesTheClosedFormAndTheBuiltin) {
+  const auto file = LoadProblemFile(kExamples + "ni.yaml");
+  std::unique_ptr<bounds::Problem> builtin;
+  const auto names = BuiltinProblemNames();
+  if (std::find(names.begin(), names.end(), "ni") != names.end()) builtin = MakeProblem("ni");
+  // theory.md section 8, E5: at (0.3, 0.4, -0.5), rho = 0.5, L = 0 + 0.25.
+  EXPECT_NEAR(file->L(Vec{{0.3, 0.4, -0.5}}), 0.25, 1e-15);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> N;
+  for (int k = 0; k < 200; ++k) {
+    Vec x(3), u(2);
+    for (int i = 0; i < 3; ++i) x[i] = N(rng);
+    u << std::tanh(N(rng)), std::tanh(N(rng));
+    const double rho = std::hypot(x[0], x[1]);
+    const double exact = (rho - std::abs(x[2])) * (rho - std::abs(x[2])) + x[2] * x[2];
+    EXPECT_NEAR(file->L(x), exact, 1e-14 * (1 + exact));
+    const Interval e = file->EncloseL(Box(x, 1e-4));
+    EXPECT_TRUE(Contains(e, exact));
+    if (builtin) {
+      EXPECT_NEAR(file->L(x), builtin->L(x), 1e-12 * (1 + exact));
+      EXPECT_TRUE(Contains(builtin->EncloseL(Box(x, 1e-4)), file->L(x)));
+      EXPECT_TRUE(Contains(e, builtin->L(x)));
+      EXPECT_EQ(file->F(x, u), builtin->F(x, u));
+    }
+  }
+}
+
+// ---- bad input ------------------------------------------------------------------------------------
+
+TEST(ProblemFileErrorTest, YamlSyntaxError) {
+  ExpectInputError("name: x\nstate: [x1, x2\n", 3, 0, "YAML syntax error");
+}
+
+TEST(ProblemFileErrorTest, ExpressionErrorsPointIntoTheFile) {
+  // Line 8 is "  - -a*sin(x1) + u"; the text starts at column 5.
+  ExpectInputError(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + y"), 8, 5 + 13, "unknown name 'y'");
+  ExpectInputError(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + * u"), 8, 5 + 13, "expected a number");
+  ExpectInputError(Edit(kPendulum, "-a*sin(x1) + u", "\"-a*sin(x1) + y\""), 8, 6 + 13, "unknown name 'y'");
+  ExpectInputError(Edit(kPendulum, "x1^2 + x1*x2 + x2^2", "x1^2 + x1*x2 + x2^2.5"), 10, 15 + 18,
+                   "exponent of '\\^' must be an integer");
+  ExpectInputError(Edit(kPendulum, "-a*sin(x1) + u", "-a*sin(x1) + 1e999*u"), 8, 5 + 13, "not finite");
+  ExpectInputError(Edit(kPendulum, "{a: 0.5}", "{a: 0.5/0}"), 5, 0, "undefined or not finite");
+  ExpectInputError(Edit(kPendulum, "{a: 0.5}", "{a: x1}"), 5, 0, "unknown name 'x1'");
+}
+
+TEST(ProblemFileErrorTest, DimensionMismatches) {
+  ExpectInputError(Edit(kPendulum, "  - x2\n", ""), 7, 3, "dynamics has 1 components but the state has 2");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-1, 1], [0, 1]]"), 4, 12, "input_box has 2 intervals but there are 1 inputs");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: []"), 2, 8, "at least one component");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: [x1, x1]"), 2, 13, "'x1' is already defined");
+  ExpectInputError(Edit(kPendulum, "input: [u]", "input: [x2]"), 3, 9, "'x2' is already defined");
+}
+
+TEST(ProblemFileErrorTest, InputSetMustBeABox) {
+  ExpectInputError(Edit(kPendulum, "input_box: [[-1, 1]]", "input_box: {ball: 1}"), 4, 12, "must be a box");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-1, 0, 1]]"), 4, 13, "must be a box");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[-1]"), 4, 13, "must be a box");
+  ExpectInputError(Edit(kPendulum, "input_box: [[-1, 1]]\n", ""), 1, 1, "missing key 'input_box'");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[1, -1]]"), 4, 13, "empty input interval");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-0.1, 1]]"), 4, 13, "not exactly representable");
+  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-1, u]]"), 4, 18, "unknown name 'u'");
+}
+
+TEST(ProblemFileErrorTest, LambdaRangeMustBeNonEmpty) {
+  const std::string endi = [] {
+    std::ifstream in(kExamples + "endi.yaml");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  ASSERT_FALSE(endi.empty());
+  ExpectInputError(Edit(endi, "range: [0, 2*pi]", "range: [1, 1]"), 0, 0, "empty lambda range \\[1, 1\\]");
+  ExpectInputError(Edit(endi, "range: [0, 2*pi]", "range: [pi, 1]"), 0, 0, "empty lambda range");
+  ExpectInputError(Edit(endi, "range: [0, 2*pi]", "range: [0]"), 0, 0, "must be \\[lower, upper\\]");
+  ExpectInputError(Edit(endi, "range: [0, 2*pi]", "range: [0, p1]"), 0, 0, "unknown name 'p1'");
+  ExpectInputError(Edit(endi, "{name: lam, range: [0, 2*pi]}", "{name: p1, range: [0, 2*pi]}"), 0, 0,
+                   "'p1' is already defined");
+  ExpectInputError(Edit(endi, "s: sin(lam)", "p1: sin(lam)"), 0, 0, "'p1' is already defined");
+}
+
+TEST(ProblemFileErrorTest, ClfMustBePositiveDefinite) {
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: x1^2 + x2^2 + 0.1"), 10, 3,
+                   "not positive definite: L\\(0\\) = 0.1 != 0");
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: x1^2 - x2^2"), 10, 3,
+                   "not positive definite: L\\(x\\) = .* <= 0 at x = ");
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: x1^2"), 10, 3,
+                   "not positive definite");
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: (x1 + x2)^2 - x2^2/100"), 10, 3,
+                   "not positive definite");
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: log(x1^2 + x2^2)"), 10, 3,
+                   "undefined at the origin");
+  // Min-type: min over lam in [0, 1] of (x1 - lam)^2 + x2^2 is 0 on a segment, not only at 0.
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  min_over: {name: lam, range: [0, 1]}\n  expression: (x1 - lam)^2 + x2^2"),
+                   10, 3, "not positive definite");
+}
+
+TEST(ProblemFileErrorTest, StructureErrors) {
+  ExpectInputError("- a\n- b\n", 1, 1, "must be a mapping");
+  ExpectInputError("", 0, 0, "empty problem file");
+  ExpectInputError(Edit(kPendulum, "dynamics:", "dynamic:"), 6, 1, "unknown key 'dynamic'");
+  ExpectInputError(Edit(kPendulum, "clf:\n  expression: x1^2 + x1*x2 + x2^2\n", ""), 1, 1, "missing key 'clf'");
+  ExpectInputError(Edit(kPendulum, "  expression:", "  expr:"), 10, 3, "unknown key 'expr' in clf");
+  ExpectInputError(Edit(kPendulum, "delta: 0.1", "delta: -0.1"), 11, 0, "defaults.delta must be positive");
+  ExpectInputError(Edit(kPendulum, "delta: 0.1", "dt: 0.1"), 11, 0, "unknown key 'dt' in defaults");
+  ExpectInputError(Edit(kPendulum, "s: 0.4", "s: 2"), 11, 0, "target radius s must be smaller");
+  ExpectInputError(Edit(kPendulum, "  - x2\n", "  - [x2]\n"), 7, 5, "must be a single value");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  piecewise_affine: no_such_mesh.txt"), 10, 21, "cannot open the piecewise-affine mesh");
+}
+
+TEST(ProblemFileErrorTest, MissingFile) {
+  EXPECT_THROW(LoadProblemFile("/nonexistent/problem.yaml"), bounds::InputError);
+  EXPECT_THROW(MakeProblem("/nonexistent/problem.yaml"), bounds::InputError);
+}
+
+}  // namespace
+}  // namespace fbv::clf
