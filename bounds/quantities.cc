@@ -51,8 +51,9 @@ Objective LObjective(const Problem& p) {
   return f;
 }
 
-/// Inputs to try on a box with centre c: the minimisers of the linearised Dini derivative.
-std::vector<Vec> CandidateInputs(const Problem& p, const Vec& c) {
+}  // namespace
+
+std::vector<Vec> DecayInputCandidates(const Problem& p, const Vec& c) {
   const int m = p.m();
   const auto& U = p.input_box();
   std::vector<Vec> out;
@@ -99,6 +100,8 @@ std::vector<Vec> CandidateInputs(const Problem& p, const Vec& c) {
   out.push_back(best_u);
   return out;
 }
+
+namespace {
 
 Quantity MakeQuantity(const std::string& name, RigorousSide side) {
   Quantity q;
@@ -236,7 +239,7 @@ Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   Vec c(box.size());
   for (int i = 0; i < box.size(); ++i) c[i] = Mid(box[i]);
   double w_lower = -kInf;
-  for (const Vec& u : CandidateInputs(p, c)) {
+  for (const Vec& u : DecayInputCandidates(p, c)) {
     const Interval d = p.EncloseDini(box, PointBox(u));
     if (!IsEmpty(d)) w_lower = std::max(w_lower, -d.upper());
   }

@@ -99,6 +99,11 @@ Interval SpectralNormBound(const IMat& J);
 /// Enclosure of {w(x) : x in box} with w(x) = -min_{u in U} D_{f(x,u)} L(x) (see the file comment).
 Interval EncloseDecayRate(const Problem& p, const IVec& box);
 
+/// Inputs tried on a box with centre c when bounding w from below: bang-bang along each active
+/// gradient at c for control-affine problems, else the best of the vertices (m <= 4) and the
+/// centre of U by the double Dini value. A candidate choice only: soundness never depends on it.
+std::vector<Vec> DecayInputCandidates(const Problem& p, const Vec& c);
+
 /// Computes every quantity. Never throws for mathematical failures: a quantity that could not be
 /// enclosed is not ok() and `problems` says why. Throws std::invalid_argument for S <= 0,
 /// s <= 0 or non-finite inputs.

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// The main job as a library function: quantities (theory.md 2.2), Table 1 per method (3.5), the
+/// implicit side conditions (2.4) and the verdict (style.md 3) for one problem and method, plus
+/// the search for the largest certified starting radius (--find-S).
+///
+/// Defaults [C]: S, s, delta, r, alpha from the problem (bounds::ProblemDefaults); ehat = qhat = s/8
+/// (theory.md 2.1). When delta is not given, the certificate uses the largest delta admitted by
+/// the method's delta conditions (rounded down), capped by the problem's delta: the existence form
+/// of practical stability (Definition 1: "there exist ebar, qbar, delta"). The certified
+/// disturbance pair is the method's provable pair capped by the a-priori bounds (ehat, qhat).
+///
+/// OBC: Theorem 2's nominal decay L(x + delta f(x, kappa(x))) - L(x) <= -delta wbar / 2 needs
+/// Assumption 2 (E8c). It is checked directly ("A2 finite step"): on every box X of the annulus an
+/// input u_X is chosen and L(x + delta f(x, u_X)) - L(x) <= delta max_g <g, f(X, u_X)> with g over
+/// the gradients of the pieces that can be active on hull(X, X + delta f(X, u_X)) (mean-value
+/// theorem on a piece active at x, whose value bounds L from above).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bounds/quantities.h"
+#include "bounds/table1.h"
+#include "bounds/verdict.h"
+
+namespace fbv::bounds {
+
+/// Options of the main job. Unset parameters take the defaults of the file comment.
+struct CertifyOptions {
+  std::string method = "obc";  ///< obc | dia | infc
+  std::optional<Interval> S, s, ehat, qhat, delta, r, alpha;
+  std::optional<double> margin;   ///< Rc = Sstar + margin (default s)
+  double tol = 1e-3;              ///< relative tolerance of the searches
+  double budget_seconds = 8.0;    ///< wall-clock budget of one certification
+  bool parallel = true;
+  /// A message for invalid options (unknown method, non-positive radii), nullopt when valid.
+  std::optional<std::string> Validate() const;
+};
+
+/// Everything the main job computed.
+struct CertifyResult {
+  std::string method;
+  std::string problem_name, problem_description;
+  int n = 0, m = 0;
+  std::vector<Interval> U;
+  Interval S{0.0}, s{0.0}, ehat{0.0}, qhat{0.0}, delta{0.0}, r{0.0}, alpha{0.0};
+  std::string delta_source;       ///< "user", "problem default" or "largest admissible"
+  Quantities quantities;
+  std::vector<MethodTable> tables;       ///< obc, dia, infc (in that order)
+  std::optional<Quantity> euler_decay;   ///< OBC: the A2 finite-step check (inf of the rate bound)
+  Certificate certificate;
+  std::optional<DecayViolation> counterexample;
+  Interval ebar = Interval::empty(), qbar = Interval::empty();  ///< the certified pair (lower ends)
+  double seconds = 0.0;
+  std::vector<std::pair<std::string, double>> phase_seconds;
+  /// The table of the selected method.
+  const MethodTable& table() const;
+};
+
+/// Runs the main job. Throws std::invalid_argument for invalid options.
+CertifyResult Certify(const Problem& p, const CertifyOptions& options);
+
+/// One certification tried by FindS.
+struct FindSTrial {
+  double S = 0.0;
+  Verdict verdict = Verdict::kInconclusive;
+  std::string reason;
+  double seconds = 0.0;
+  double wbar_lower = 0.0;
+};
+
+/// Result of the search for the largest certified S.
+struct FindSResult {
+  std::optional<double> S_max;            ///< largest S certified (nullopt: none)
+  std::vector<FindSTrial> trials;
+  std::optional<CertifyResult> at_S_max;  ///< the certification at S_max
+  std::optional<CertifyResult> best_attempt;  ///< when none certified: the smallest S tried
+  std::string reason;                     ///< why the search stopped / found nothing
+  double seconds = 0.0;
+};
+
+/// Bisection on certified verdicts for the largest S in (s, S0], S0 = options.S or the problem's
+/// S (grown by 1.5x while certified, at most 4 times). Each trial gets an equal share of
+/// `budget_seconds`; stops after `max_trials` trials or when the bracket is within 1 %.
+FindSResult FindS(const Problem& p, const CertifyOptions& options, double budget_seconds,
+                  int max_trials = 10);
+
+}  // namespace fbv::bounds

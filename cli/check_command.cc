@@ -1,0 +1,221 @@
+// The main job: `bounds-check --method obc|dia|infc --problem NAME ...` (root options).
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "bounds/certify.h"
+#include "bounds/errors.h"
+#include "bounds/float_io.h"
+#include "clf/registry.h"
+#include "cli/command.h"
+#include "reports/certification_json.h"
+#include "reports/report.h"
+
+namespace fbv::cli {
+
+namespace {
+
+/// Parsed root options (strings for the decimals, so that 0.1 is enclosed, not rounded).
+struct CheckOptions {
+  std::string method = "obc";
+  std::string problem;
+  std::string S, s, ehat, qhat, delta, r, alpha, margin;
+  double tol = 1e-3;
+  double budget_seconds = 8.0;
+  double find_S_budget_seconds = 240.0;
+  std::string json_path, report_path;
+  bool quiet = false;
+  bool find_S = false;
+  bool serial = false;
+  std::string command_line;
+};
+
+std::optional<bounds::Interval> ParseDecimal(const std::string& name, const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  auto v = bounds::ParseEnclosure(text);
+  if (!v || !bounds::IsFinite(*v))
+    throw bounds::UsageError("--" + name + ": expected a finite decimal number, got '" + text + "'");
+  return v;
+}
+
+std::string I6(const bounds::Interval& x) { return bounds::FormatInterval(x, 6); }
+
+std::string Point(const bounds::Vec& x) {
+  std::string s = "(";
+  for (int i = 0; i < x.size(); ++i) s += (i ? ", " : "") + bounds::FormatExact(x[i]);
+  return s + ")";
+}
+
+void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
+  using bounds::FormatDown;
+  using bounds::FormatUp;
+  out << "problem " << r.problem_name << " (n = " << r.n << ", m = " << r.m << "), method " << r.method << "\n";
+  out << "  S = " << I6(r.S) << ", s = " << I6(r.s) << ", ehat = " << I6(r.ehat) << ", qhat = " << I6(r.qhat)
+      << "\n  delta = " << I6(r.delta) << " (" << r.delta_source << "), r = " << I6(r.r) << ", alpha = " << I6(r.alpha)
+      << "\n  constants ball Rc = " << FormatUp(r.quantities.Rc, 6) << ", Sstar shell width " << FormatUp(r.quantities.shell, 6)
+      << "\n\nquantities (enclosure; the certificate uses the marked end)\n";
+  const auto line = [&](const bounds::Quantity& q) {
+    std::string side = bounds::ToString(q.side);
+    out << "  " << q.name << std::string(q.name.size() < 9 ? 9 - q.name.size() : 1, ' ') << I6(q.enclosure)
+        << "  " << side << (q.ok() ? "" : "  NOT FINITE") << "  [" << q.stop << ", " << q.boxes << " boxes, "
+        << FormatUp(q.seconds, 3) << " s]\n";
+  };
+  for (const bounds::Quantity* q : r.quantities.All()) line(*q);
+  if (r.euler_decay) line(*r.euler_decay);
+  for (const bounds::MethodTable& t : r.tables) {
+    if (t.method != r.method) continue;
+    out << "\nTable 1, " << t.method << " (paper as printed | provable; limits printed on the safe side)\n";
+    for (const bounds::BoundEntry& e : t.rows) {
+      const auto show = [&](const std::optional<bounds::Interval>& v, bool provable) -> std::string {
+        if (!v) return "-";
+        if (bounds::IsEmpty(*v)) return "empty";
+        if (!provable) return I6(*v);
+        if (e.kind == "upper-limit") return "<= " + FormatDown(v->lower(), 6);
+        if (e.kind == "lower-limit") return ">= " + FormatUp(v->upper(), 6);
+        return I6(*v);
+      };
+      std::string errata;
+      for (const std::string& id : e.errata) errata += (errata.empty() ? "" : ",") + id;
+      out << "  " << e.key << ": paper " << show(e.paper, false) << " | provable " << show(e.provable, true)
+          << (errata.empty() ? "" : "  [" + errata + "]") << "\n      " << e.label << "\n";
+    }
+    if (!t.status.empty()) out << "  status: " << t.status << "\n";
+  }
+  out << "\nfindings\n";
+  for (const bounds::Finding& f : r.certificate.findings)
+    if (f.verdict != bounds::Verdict::kCertified || f.check.rfind("enclosure", 0) != 0)
+      out << "  " << bounds::ToString(f.verdict) << "  " << f.check << (f.reason.empty() ? "" : "  (" + f.reason + ")") << "\n";
+  out << "\nverdict: " << bounds::ToString(r.certificate.verdict);
+  if (!r.certificate.reason.empty()) out << " (" << r.certificate.reason << ")";
+  out << "\n";
+  if (r.counterexample) {
+    out << "  counterexample x = " << Point(r.counterexample->x) << ", |x| = " << FormatUp(r.counterexample->norm, 6)
+        << "\n  min over u in U of D_{f(x,u)} L(x) in " << I6(r.counterexample->min_dini)
+        << " > 0: no input decreases L there\n";
+  }
+  if (r.certificate.verdict == bounds::Verdict::kCertified)
+    out << "  certified: from |x0| <= " << FormatDown(r.S.lower(), 6) << " into |x| <= " << FormatUp(r.s.upper(), 6)
+        << " with delta = " << FormatDown(r.delta.lower(), 6) << ", ebar <= " << FormatDown(r.ebar.lower(), 6)
+        << ", qbar <= " << FormatDown(r.qbar.lower(), 6) << "\n";
+  out << "  time " << FormatUp(r.seconds, 3) << " s\n";
+}
+
+int ExitCode(bounds::Verdict v) {
+  switch (v) {
+    case bounds::Verdict::kCertified: return kExitCertified;
+    case bounds::Verdict::kRefuted: return kExitRefuted;
+    case bounds::Verdict::kInconclusive: return kExitInconclusive;
+  }
+  return kExitInconclusive;
+}
+
+void WriteJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << j.dump(2) << "\n";
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+int RunCheck(const CheckOptions& o) {
+  if (o.problem.empty()) throw bounds::UsageError("--problem is required");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
+  bounds::CertifyOptions co;
+  co.method = o.method;
+  co.S = ParseDecimal("S", o.S);
+  co.s = ParseDecimal("s", o.s);
+  co.ehat = ParseDecimal("ehat", o.ehat);
+  co.qhat = ParseDecimal("qhat", o.qhat);
+  co.delta = ParseDecimal("delta", o.delta);
+  co.r = ParseDecimal("r", o.r);
+  co.alpha = ParseDecimal("alpha", o.alpha);
+  if (auto m = ParseDecimal("margin", o.margin)) co.margin = m->upper();
+  co.tol = o.tol;
+  co.budget_seconds = o.budget_seconds;
+  co.parallel = !o.serial;
+  if (auto msg = co.Validate()) throw bounds::UsageError(*msg);
+  const bounds::ProblemDefaults def = p->defaults();
+  const double S_eff = co.S ? co.S->lower() : def.S;
+  const double s_eff = co.s ? co.s->upper() : def.s;
+  if (!(s_eff < S_eff)) throw bounds::UsageError("s must be smaller than S");
+  reports::Provenance pv;
+  pv.command_line = o.command_line;
+  pv.budget_seconds = o.budget_seconds;
+  nlohmann::json doc;
+  bounds::Verdict verdict;
+  if (o.find_S) {
+    pv.find_S_budget_seconds = o.find_S_budget_seconds;
+    const bounds::FindSResult fs = bounds::FindS(*p, co, o.find_S_budget_seconds);
+    pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    doc = reports::FindSJson(fs, pv);
+    if (!o.quiet) {
+      std::cout << "--find-S: " << fs.trials.size() << " trials in " << bounds::FormatUp(fs.seconds, 3) << " s\n";
+      for (const bounds::FindSTrial& t : fs.trials)
+        std::cout << "  S = " << bounds::FormatExact(t.S) << ": " << bounds::ToString(t.verdict)
+                  << (t.reason.empty() ? "" : " (" + t.reason + ")") << ", wbar >= "
+                  << (std::isfinite(t.wbar_lower) ? bounds::FormatDown(t.wbar_lower, 6) : "n/a") << "\n";
+      if (fs.S_max) std::cout << "S_max = " << bounds::FormatDown(*fs.S_max, 6) << " (" << fs.reason << ")\n\n";
+      else std::cout << "no S certified: " << fs.reason << "\n\n";
+      const bounds::CertifyResult* base = fs.at_S_max ? &*fs.at_S_max : fs.best_attempt ? &*fs.best_attempt : nullptr;
+      if (base) {
+        std::cout << (fs.at_S_max ? "at S_max:\n" : "best attempt (not certified):\n");
+        PrintResult(std::cout, *base);
+      }
+    }
+    verdict = fs.S_max ? bounds::Verdict::kCertified
+                       : (fs.best_attempt ? fs.best_attempt->certificate.verdict : bounds::Verdict::kInconclusive);
+  } else {
+    const bounds::CertifyResult r = bounds::Certify(*p, co);
+    pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    doc = reports::CertificationJson(r, pv);
+    if (!o.quiet) PrintResult(std::cout, r);
+    verdict = r.certificate.verdict;
+  }
+  if (!o.json_path.empty()) WriteJson(o.json_path, doc);
+  if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
+  if (o.quiet) std::cout << bounds::ToString(verdict) << "\n";
+  return ExitCode(verdict);
+}
+
+const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
+  auto o = std::make_shared<CheckOptions>();
+  root.add_option("--method", o->method, "obc | dia | infc (default obc)")
+      ->check(CLI::IsMember({"obc", "dia", "infc"}));
+  root.add_option("--problem", o->problem, "built-in problem (endi, ni, e1..e5) or problem file");
+  root.add_option("--S", o->S, "starting radius S (default: the problem's)");
+  root.add_option("--s", o->s, "target radius s (default: the problem's)");
+  root.add_option("--ehat", o->ehat, "a-priori measurement-error bound (default s/8)");
+  root.add_option("--qhat", o->qhat, "a-priori disturbance bound (default s/8)");
+  root.add_option("--delta", o->delta,
+                  "sampling period (default: the largest admissible, at most the problem's delta)");
+  root.add_option("--r", o->r, "DiA aiming radius (default: the problem's)");
+  root.add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
+  root.add_option("--margin", o->margin, "Rc = Sstar + margin (default s)");
+  root.add_option("--tol", o->tol, "relative tolerance of every search (default 1e-3)");
+  root.add_option("--budget-seconds", o->budget_seconds, "wall-clock budget of one certification (default 8)");
+  root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)");
+  root.add_option("--json", o->json_path, "write the result document (JSON) to FILE");
+  root.add_option("--report", o->report_path, "write an HTML report (and a Markdown summary) to FILE.html");
+  root.add_flag("--quiet,-q", o->quiet, "print only the verdict");
+  root.add_flag("--find-S", o->find_S, "search the largest certified S (bisection on certified verdicts)");
+  root.add_flag("--serial", o->serial, "use one core");
+  d.OnRoot([o, &root] {
+    // The effective command line, rebuilt from the parsed options (main owns argv).
+    std::string cl = "bounds-check";
+    for (const CLI::Option* opt : root.get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      cl += " " + opt->get_name();
+      if (opt->get_type_size() != 0)
+        for (const std::string& v : opt->results()) cl += " " + v;
+    }
+    o->command_line = cl;
+    return RunCheck(*o);
+  });
+});
+
+}  // namespace
+
+}  // namespace fbv::cli

@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The result document of the main job (`bounds-check --method ... --problem ...`), written by
+/// --json and rendered by --report. Deterministic key order (nlohmann::json sorts keys); numbers
+/// are lossless doubles; an infinite or NaN end is written as null. Keys (schema_version 1):
+///   command ("certify"), schema_version, verdict, reason, method,
+///   quantities.<Lhat|Sstar|Lhatstar|LipL|Lipf|Mtilde|shat|lhat|sstar|wbar|A2>
+///       .{lo, hi, witness, rigorous_side, rigorous, boxes, seconds, stop, note},
+///   counterexample.{x, norm, min_dini, L} (REFUTED only),
+///   bounds.<obc|dia|infc>.{paper, provable}.<key>.{lo, hi}, bounds.<method>.rows, .status,
+///   certified.{ebar, qbar, delta} (CERTIFIED only), findings, errata, problem, parameters,
+///   provenance.{version, git_commit, command_line, budgets, wall_seconds, phases}, find_S.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "bounds/certify.h"
+
+namespace fbv::reports {
+
+/// Facts about the run that are not part of the mathematics.
+struct Provenance {
+  std::string command_line;
+  double budget_seconds = 0.0;
+  double find_S_budget_seconds = 0.0;
+  double wall_seconds = 0.0;
+};
+
+/// {lo, hi} of an interval (null ends when not finite).
+nlohmann::json IntervalJson(const bounds::Interval& x);
+
+/// The document for one certification.
+nlohmann::json CertificationJson(const bounds::CertifyResult& result, const Provenance& provenance);
+
+/// The document for --find-S: the certification at S_max (or the best attempt) plus "find_S".
+nlohmann::json FindSJson(const bounds::FindSResult& result, const Provenance& provenance);
+
+}  // namespace fbv::reports

@@ -1,0 +1,146 @@
+// Quantities of theory.md 2.2 against the exact values of theory.md section 8 (E1-E4; E5 and
+// ENDI use the built-in models and are tested in tests/cli/check_quantities_test.cc).
+#include "bounds/quantities.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <cstdio>
+#include <random>
+
+#include "tests/bounds/test_problems.h"
+
+namespace fbv::bounds {
+namespace {
+
+// The rigorous end of q lies on the safe side of the exact value and within rel of it; a
+// quantity defined directly on the inputs (both sides) must contain the exact value.
+::testing::AssertionResult Tight(const Quantity& q, double exact, double rel = 1e-6) {
+  if (!q.ok()) return ::testing::AssertionFailure() << q.name << " not finite (" << q.stop << ")";
+  const double lo = q.enclosure.lower(), hi = q.enclosure.upper();
+  const double r = q.rigorous();
+  const bool safe = q.side == RigorousSide::kUpper ? r >= exact : r <= exact;
+  if (!safe)
+    return ::testing::AssertionFailure() << q.name << " = [" << lo << ", " << hi << "]: rigorous "
+                                         << ToString(q.side) << " end on the wrong side of " << exact;
+  if (std::abs(r - exact) > rel * std::abs(exact))
+    return ::testing::AssertionFailure() << q.name << " = [" << lo << ", " << hi << "]: rigorous end "
+                                         << r << " not within " << rel << " relative of " << exact;
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult Contains(const Quantity& q, double exact) {
+  if (q.enclosure.lower() <= exact && exact <= q.enclosure.upper()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << q.name << " = [" << q.enclosure.lower() << ", "
+                                       << q.enclosure.upper() << "] misses " << exact;
+}
+
+QuantityOptions SeedExampleOptions() {
+  QuantityOptions o;  // theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar
+  o.S = Interval(1.0);
+  o.s = Exact(2, 5);
+  o.ehat = Exact(1, 20);
+  o.qhat = Exact(1, 20);
+  o.margin = 0.0;
+  o.tol = 1e-8;
+  o.budget_seconds = 60.0;
+  return o;
+}
+
+struct Expected {
+  double Lhat, Sstar, Lhatstar, LipL, Lipf, lhat, sstar, wbar, Mtilde;
+};
+
+void CheckAll(const Problem& p, const Expected& e) {
+  const Quantities q = ComputeQuantities(p, SeedExampleOptions());
+  for (const Quantity* x : q.All())
+    std::printf("%-9s [%.17g, %.17g] %ld boxes %.3f s %s\n", x->name.c_str(), x->enclosure.lower(),
+                x->enclosure.upper(), x->boxes, x->seconds, x->stop.c_str());
+  EXPECT_TRUE(Tight(q.Lhat, e.Lhat));
+  EXPECT_TRUE(Contains(q.Lhat, e.Lhat));
+  EXPECT_TRUE(Contains(q.Mtilde, e.Mtilde) || q.Mtilde.enclosure.lower() > e.Mtilde);
+  EXPECT_TRUE(Tight(q.Sstar, e.Sstar));
+  EXPECT_TRUE(Tight(q.Lhatstar, e.Lhatstar));
+  EXPECT_TRUE(Tight(q.LipL, e.LipL, 1e-5));
+  if (e.Lipf == 0.0) {
+    EXPECT_EQ(q.Lipf.enclosure.upper(), 0.0);
+  } else {
+    EXPECT_TRUE(Tight(q.Lipf, e.Lipf));
+  }
+  EXPECT_TRUE(Tight(q.shat, 0.3, 1e-15));
+  EXPECT_TRUE(Tight(q.lhat, e.lhat));
+  EXPECT_TRUE(Tight(q.sstar, e.sstar));
+  EXPECT_TRUE(Tight(q.wbar, e.wbar));
+  EXPECT_TRUE(Tight(q.Mtilde, e.Mtilde));
+  EXPECT_FALSE(q.violation.has_value());
+  EXPECT_TRUE(q.problems.empty()) << q.problems.front();
+}
+
+TEST(QuantitiesTest, E1MatchesTheorySection8) {
+  CheckAll(*test::MakeScalarLinear(0.0, "e1"), {1, 1, 1, 2, 0, 0.09, 0.15, 0.15, 1});
+}
+
+TEST(QuantitiesTest, E2MatchesTheorySection8) {
+  CheckAll(*test::MakeScalarLinear(0.5, "e2"), {1, 1, 1, 2, 0.5, 0.09, 0.15, 0.144375, 1.5});
+}
+
+TEST(QuantitiesTest, E3MatchesTheorySection8) {
+  CheckAll(*test::MakeE3(), {1, 1, 1, 1, 0, 0.3, 0.075, 1, 1});
+}
+
+TEST(QuantitiesTest, E4MatchesTheorySection8) {
+  CheckAll(*test::MakeE4(), {1, 1, 1, 2, 1, 0.09, 0.15, 0.15, 1 + std::sqrt(2.0)});
+}
+
+TEST(QuantitiesTest, PlantedViolationIsFoundAndRechecked) {
+  auto p = test::MakePlantedViolation();
+  QuantityOptions o = SeedExampleOptions();
+  o.tol = 1e-4;
+  const Quantities q = ComputeQuantities(*p, o);
+  ASSERT_TRUE(q.violation.has_value());
+  EXPECT_GT(q.violation->min_dini.lower(), 0.0);
+  const double x = q.violation->x[0];
+  EXPECT_GT(x, 0.375);
+  EXPECT_LT(x, 0.625);
+  EXPECT_LT(q.wbar.enclosure.upper(), 0.0);
+}
+
+TEST(QuantitiesTest, SpectralNormOfPointMatrices) {
+  IMat R(2, 2);  // rotation by 0: identity scaled, and a general matrix
+  R << Interval(3.0), Interval(0.0), Interval(4.0), Interval(5.0);
+  // singular values of [[3,0],[4,5]]: sqrt of eigenvalues of [[25,20],[20,25]] = 45, 5
+  const Interval s = SpectralNormBound(R);
+  EXPECT_LE(s.lower(), std::sqrt(45.0));
+  EXPECT_GE(s.upper(), std::sqrt(45.0));
+  EXPECT_LT(Width(s), 1e-9);
+  // Random interval matrices: every sampled member has its norm inside the bound.
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    IMat J(3, 4);
+    Mat lo(3, 4), hi(3, 4);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const double a = u(gen), b = a + 0.1 * std::abs(u(gen));
+        J(i, j) = Interval(a, b);
+        lo(i, j) = a;
+        hi(i, j) = b;
+      }
+    const Interval bound = SpectralNormBound(J);
+    for (int k = 0; k < 20; ++k) {
+      Mat A(3, 4);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) {
+          const double t = 0.5 + 0.5 * u(gen) / 2.0;
+          A(i, j) = lo(i, j) + t * (hi(i, j) - lo(i, j));
+        }
+      Eigen::JacobiSVD<Mat> svd(A);
+      const double sigma = svd.singularValues()[0];
+      EXPECT_LE(bound.lower(), sigma * (1 + 1e-12));
+      EXPECT_GE(bound.upper(), sigma * (1 - 1e-12));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fbv::bounds
