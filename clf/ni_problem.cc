@@ -1,0 +1,101 @@
+#include "clf/ni_problem.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace fbv::clf {
+
+using bounds::Interval;
+using bounds::IVec;
+using bounds::Vec;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+std::string NiDescription() {
+  return "NI (nonholonomic integrator, theory.md 6.1): x = (phi1, phi2, phi3), u = (omega1, omega2) in "
+         "U = [-1,1]^2; phi1' = omega1, phi2' = omega2, phi3' = phi1 omega2 - phi2 omega1. CLF (closed "
+         "form, theory.md 6.2): LTilde(phi) = (rho - |phi3|)^2 + phi3^2, rho = sqrt(phi1^2 + phi2^2) "
+         "= min over lambda of phi1^2 + phi2^2 + 2 phi3^2 - 2 phi3 (phi1 cos lambda + phi2 sin lambda).";
+}
+
+/// Gradient of FTilde at lambda (theory.md 6.2).
+Vec GradFTildeAt(const Vec& x, double l) {
+  Vec g(3);
+  const double c = std::cos(l), s = std::sin(l);
+  g << 2.0 * (x[0] - x[2] * c), 2.0 * (x[1] - x[2] * s), 4.0 * x[2] - 2.0 * (x[0] * c + x[1] * s);
+  return g;
+}
+
+std::vector<Interval> UnitBox() { return {Interval(-1.0, 1.0), Interval(-1.0, 1.0)}; }
+}  // namespace
+
+NiProblem::NiProblem(std::string name, bounds::ProblemDefaults defaults)
+    : ClosedFormProblem<NiModel>(std::move(name), NiDescription(), UnitBox(), true, defaults) {}
+
+bounds::ClfPoint NiProblem::EvalL(const Vec& x) const {
+  bounds::ClfPoint p;
+  p.value = L(x);
+  const double rho = std::hypot(x[0], x[1]);
+  const auto add = [&](double l) {
+    l = std::fmod(l + 4.0 * kPi, 2.0 * kPi);
+    p.lambda_minimizers.push_back(l);
+    p.active_gradients.push_back(GradFTildeAt(x, l));
+  };
+  if (rho > 0.0) {
+    const double base = std::atan2(x[1], x[0]);
+    if (x[2] > 0.0) {
+      add(base);
+    } else if (x[2] < 0.0) {
+      add(base + kPi);
+    } else {
+      add(base);
+      add(base + kPi);
+    }
+  } else if (x[2] != 0.0) {
+    for (int k = 0; k < 16; ++k) add(k * kPi / 8.0);
+  } else {
+    add(0.0);
+  }
+  return p;
+}
+
+IVec NiProblem::GradientOver(const IVec& box) const {
+  using boost::numeric::intersect;
+  const Interval unit(-1.0, 1.0);
+  const Interval rho = sqrt(bounds::Square(box[0]) + bounds::Square(box[1]));
+  Interval u1 = unit, u2 = unit;
+  if (rho.lower() > 0.0) {
+    u1 = intersect(box[0] / rho, unit);
+    u2 = intersect(box[1] / rho, unit);
+  }
+  const Interval sigma = box[2].lower() > 0.0 ? Interval(1.0) : (box[2].upper() < 0.0 ? Interval(-1.0) : unit);
+  const Interval a3 = abs(box[2]);
+  IVec g(3);
+  g[0] = Interval(2.0) * box[0] - Interval(2.0) * a3 * u1;
+  g[1] = Interval(2.0) * box[1] - Interval(2.0) * a3 * u2;
+  g[2] = Interval(4.0) * box[2] - Interval(2.0) * rho * sigma;
+  return g;
+}
+
+std::unique_ptr<bounds::Problem> MakeNiProblem() {
+  bounds::ProblemDefaults d;
+  d.S = 1.1445523142259597;
+  d.s = 0.4;
+  d.delta = 0.25;
+  d.r = 0.1;
+  d.alpha = 0.1;
+  return std::make_unique<NiProblem>("ni", d);
+}
+
+std::unique_ptr<bounds::Problem> MakeE5Problem() {
+  bounds::ProblemDefaults d;
+  d.S = 1.0;
+  d.s = 0.4;
+  d.delta = 0.1;
+  d.r = 0.1;
+  d.alpha = 0.1;
+  return std::make_unique<NiProblem>("e5", d);
+}
+
+}  // namespace fbv::clf
