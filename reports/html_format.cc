@@ -1,0 +1,173 @@
+#include "reports/html_format.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "bounds/float_io.h"
+
+namespace fbv::reports {
+
+using nlohmann::json;
+
+std::string EscapeHtml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string EscapeMarkdown(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '\\': case '`': case '*': case '_': case '[': case ']': case '#': case '|':
+        out += '\\';
+        out += c;
+        break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '\n': case '\r': out += ' '; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+const json* Find(const json& doc, std::string_view dotted_path) {
+  const json* node = &doc;
+  while (!dotted_path.empty()) {
+    const auto dot = dotted_path.find('.');
+    const std::string key(dotted_path.substr(0, dot));
+    if (!node->is_object()) return nullptr;
+    const auto it = node->find(key);
+    if (it == node->end()) return nullptr;
+    node = &*it;
+    dotted_path = dot == std::string_view::npos ? std::string_view{} : dotted_path.substr(dot + 1);
+  }
+  return node;
+}
+
+std::optional<double> AsNumber(const json& value) {
+  if (value.is_number()) return value.get<double>();
+  if (!value.is_string()) return std::nullopt;
+  std::string s = value.get<std::string>();
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (s == "inf" || s == "+inf" || s == "infinity" || s == "+infinity") {
+    return std::numeric_limits<double>::infinity();
+  }
+  if (s == "-inf" || s == "-infinity") return -std::numeric_limits<double>::infinity();
+  if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  return std::nullopt;
+}
+
+std::optional<double> FindNumber(const json& doc, std::string_view dotted_path) {
+  const json* v = Find(doc, dotted_path);
+  return v ? AsNumber(*v) : std::nullopt;
+}
+
+std::optional<std::string> FindString(const json& doc, std::string_view dotted_path) {
+  const json* v = Find(doc, dotted_path);
+  if (v == nullptr || !v->is_string()) return std::nullopt;
+  return v->get<std::string>();
+}
+
+namespace {
+std::string Special(double x) {
+  if (std::isnan(x)) return "nan";
+  return x > 0 ? "inf" : "-inf";
+}
+}  // namespace
+
+std::string FormatApprox(double x, int digits) {
+  if (!std::isfinite(x)) return Special(x);
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", std::clamp(digits, 1, 17), x);
+  std::string s = buffer;
+  return s == "-0" ? "0" : s;
+}
+
+std::string FormatLossless(double x) {
+  if (!std::isfinite(x)) return Special(x);
+  return bounds::FormatExact(x);
+}
+
+std::string FormatRounded(double x, Rounding rounding) {
+  if (!std::isfinite(x)) return Special(x);
+  switch (rounding) {
+    case Rounding::kDown: return bounds::FormatDown(x, kShownDigits);
+    case Rounding::kUp: return bounds::FormatUp(x, kShownDigits);
+    case Rounding::kNearest: break;
+  }
+  return FormatApprox(x);
+}
+
+std::string FormatEnclosure(std::optional<double> lo, std::optional<double> hi) {
+  return "[" + (lo ? FormatRounded(*lo, Rounding::kDown) : std::string("?")) + ", " +
+         (hi ? FormatRounded(*hi, Rounding::kUp) : std::string("?")) + "]";
+}
+
+bool IsEnclosure(const json& value) {
+  return value.is_object() && value.size() == 2 && value.contains("lo") && value.contains("hi");
+}
+
+std::pair<std::optional<double>, std::optional<double>> EnclosureEnds(const json& value) {
+  if (!value.is_object()) return {std::nullopt, std::nullopt};
+  auto end = [&](const char* k) { return value.contains(k) ? AsNumber(value[k]) : std::nullopt; };
+  return {end("lo"), end("hi")};
+}
+
+std::string FormatScalar(const json& value) {
+  if (value.is_null()) return "—";
+  if (IsEnclosure(value)) {
+    const auto [lo, hi] = EnclosureEnds(value);
+    if (lo && hi && *lo == *hi) return FormatLossless(*lo);
+    return FormatEnclosure(lo, hi);
+  }
+  if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
+  if (value.is_number_integer()) return value.dump();
+  if (value.is_number()) return FormatApprox(value.get<double>());
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_array()) {
+    bool scalars = std::all_of(value.begin(), value.end(),
+                               [](const json& e) { return e.is_primitive(); });
+    if (scalars) return "(" + FormatVector(value) + ")";
+  }
+  return value.dump();
+}
+
+std::string FormatVector(const json& array) {
+  std::string out;
+  if (!array.is_array()) return FormatScalar(array);
+  for (const json& e : array) {
+    if (!out.empty()) out += ", ";
+    out += FormatScalar(e);
+  }
+  return out;
+}
+
+std::optional<double> VectorNorm(const json& array) {
+  if (!array.is_array() || array.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (const json& e : array) {
+    if (!e.is_number()) return std::nullopt;
+    const double v = e.get<double>();
+    sum += v * v;
+  }
+  return std::sqrt(sum);
+}
+
+}  // namespace fbv::reports
