@@ -79,6 +79,35 @@ bool IntervalSolve(bounds::IMat A, IVec b, IVec* g) {
   return true;
 }
 
+/// Enclosure of the orientation determinant of (facet, x) over the box X: 2-D
+/// (b - a) x (X - a), 3-D det[b - a, c - a, X - a]. Its sign tells the side of the facet.
+Interval FacetSide(const std::vector<Vec>& v, const int* facet, const IVec& X) {
+  const Vec& a = v[facet[0]];
+  const auto d = [&](int k, int j) { return Interval(v[facet[k]][j]) - Interval(a[j]); };
+  const auto x = [&](int j) { return X[j] - Interval(a[j]); };
+  if (X.size() == 2) return d(1, 0) * x(1) - d(1, 1) * x(0);
+  return d(1, 0) * (d(2, 1) * x(2) - d(2, 2) * x(1)) - d(1, 1) * (d(2, 0) * x(2) - d(2, 2) * x(0)) +
+         d(1, 2) * (d(2, 0) * x(1) - d(2, 1) * x(0));
+}
+
+/// True if the box certainly misses the simplex: for some facet, the box lies strictly on the
+/// other side from the opposite vertex (interval orientation determinants).
+bool CertainlyMisses(const std::vector<Vec>& v, const std::vector<int>& simplex, const IVec& X) {
+  const int n = static_cast<int>(X.size());
+  int facet[3];
+  for (int i = 0; i <= n; ++i) {
+    int k = 0;
+    for (int j = 0; j <= n; ++j)
+      if (j != i) facet[k++] = simplex[j];
+    IVec opposite(n);
+    for (int j = 0; j < n; ++j) opposite[j] = Interval(v[simplex[i]][j]);
+    const Interval inside = FacetSide(v, facet, opposite);
+    const Interval box = FacetSide(v, facet, X);
+    if ((inside.lower() > 0.0 && box.upper() < 0.0) || (inside.upper() < 0.0 && box.lower() > 0.0)) return true;
+  }
+  return false;
+}
+
 [[noreturn]] void Fail(const std::string& file, int line, int col, const std::string& m) {
   throw bounds::InputError(file, line, col, m);
 }
@@ -289,6 +318,9 @@ std::vector<int> PwaClf::SimplicesMeeting(const IVec& box) const {
   });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](int k) { return CertainlyMisses(m.vertices, m.simplices[k].vertices, box); }),
+            out.end());
   return out;
 }
 

@@ -91,7 +91,8 @@ class PwaClf {
   /// box if the box leaves the domain.
   std::vector<bounds::IVec> EncloseGradients(const bounds::IVec& box) const;
 
-  /// Indices of simplices whose bounding box meets the box (a superset of those meeting it).
+  /// Indices of the simplices that may meet the box (a superset of those meeting it): bounding
+  /// boxes overlap and no facet certainly separates the simplex from the box.
   std::vector<int> SimplicesMeeting(const bounds::IVec& box) const;
 
  private:

@@ -98,9 +98,14 @@ TEST(PwaClfTest, BoxEnclosuresAreRigorousAndTight) {
     const auto grads = L.EncloseGradients(box);
     for (int s = 0; s < 50; ++s) {
       Vec x(2);
-      for (int i = 0; i < 2; ++i) x[i] = box[i].lower() + (box[i].upper() - box[i].lower()) * (s % 7) / 6.0;
+      for (int i = 0; i < 2; ++i)  // clamped: lo + w * 6/6 may round past the upper end
+        x[i] = std::min(box[i].upper(), box[i].lower() + (box[i].upper() - box[i].lower()) * ((s + 3 * i) % 7) / 6.0);
       const bounds::ClfPoint p = L.Eval(x);
-      EXPECT_TRUE(Contains(e, p.value));
+      // The double value carries rounding errors; the point enclosure holds the real L(x).
+      EXPECT_GE(p.value, e.lower() - 1e-14);
+      EXPECT_LE(p.value, e.upper() + 1e-14);
+      const Interval at = L.Enclose(Box(x, x));
+      EXPECT_TRUE(at.lower() <= e.upper() && e.lower() <= at.upper());
       for (const Vec& g : p.active_gradients) {
         bool found = false;
         for (const IVec& G : grads) found = found || (Contains(G[0], g[0]) && Contains(G[1], g[1]));
@@ -149,7 +154,9 @@ TEST(PwaClfTest, ScatteredDelaunayInterpolatesAQuadratic) {
     const Vec x{{1.4 * U(rng), 1.4 * U(rng)}};
     const double value = L.Eval(x).value;
     EXPECT_GE(value, x.squaredNorm() - 1e-12);
-    EXPECT_TRUE(Contains(L.Enclose(Box(x, x)), value));
+    const Interval at = L.Enclose(Box(x, x));
+    EXPECT_TRUE(at.lower() <= value + 1e-14 && value - 1e-14 <= at.upper());
+    EXPECT_LT(bounds::Width(at), 1e-13);
   }
 }
 
