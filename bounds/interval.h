@@ -130,7 +130,7 @@ using Policies = boost::numeric::interval_lib::policies<
 
 }  // namespace detail
 
-/// The project's interval scalar. Closed under + - * / and the functions of interval_math.h.
+/// The project's interval scalar. Closed under + - * / and the functions listed in the file comment.
 using Interval = boost::numeric::interval<double, detail::Policies>;
 
 /// The same interval type without per-operation rounding-mode switches (about 10x faster: 8 ns
@@ -147,11 +147,12 @@ inline FastInterval ToFast(const Interval& x) { return FastInterval(x.lower(), x
 
 namespace detail {
 
-/// True when the divisor y may be 0 (or is empty): then a quotient by y is empty.
+/// True when an end of x is NaN.
 template <typename I>
 bool IsEmptyEnd(const I& x) {
   return std::isnan(x.lower()) || std::isnan(x.upper());
 }
+/// True when the divisor y may be 0 (or is empty): then a quotient by y is empty.
 template <typename I>
 bool MayBeZero(const I& y) {
   return !(y.lower() > 0.0 || y.upper() < 0.0);
