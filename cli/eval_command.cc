@@ -1,0 +1,209 @@
+// `bounds-check eval`: L, its minimisers, the decay rate w and a minimising u at a point, or a
+// rigorous enclosure of L over a box.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bounds/decay.h"
+#include "bounds/errors.h"
+#include "bounds/float_io.h"
+#include "clf/endi_problem.h"
+#include "clf/registry.h"
+#include "cli/command.h"
+
+namespace fbv::cli {
+
+namespace {
+
+struct EvalOptions {
+  std::string problem;
+  std::string x;
+  std::string box;
+  std::string json;
+  CLI::App* sub = nullptr;
+};
+
+/// Lossless double for JSON (%.17g; NaN and infinities as null).
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string NumList(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
+  return s + "]";
+}
+
+std::string JsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+double ParseDouble(const std::string& text, const std::string& what) {
+  const std::string t = Trim(text);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v))
+    throw bounds::UsageError(what + ": expected a finite number, got '" + text + "'");
+  return v;
+}
+
+/// Outward enclosure of a decimal (so that "0.1" means the real number 1/10).
+bounds::Interval ParseEnclosed(const std::string& text, const std::string& what) {
+  ParseDouble(text, what);
+  const auto v = bounds::ParseEnclosure(Trim(text));
+  if (!v || !bounds::IsFinite(*v))
+    throw bounds::UsageError(what + ": expected a finite number, got '" + text + "'");
+  return *v;
+}
+
+bounds::Vec ParsePoint(const std::string& text, const bounds::Problem& p) {
+  const std::string where = "eval --problem " + p.name() + " --x";
+  const std::vector<std::string> parts = Split(text, ',');
+  if (static_cast<int>(parts.size()) != p.n())
+    throw bounds::UsageError(where + ": problem '" + p.name() + "' has state dimension " + std::to_string(p.n()) +
+                             ", got " + std::to_string(parts.size()) + " components in '" + text + "'");
+  bounds::Vec x(p.n());
+  for (int i = 0; i < p.n(); ++i) x[i] = ParseDouble(parts[i], where + " component " + std::to_string(i + 1));
+  return x;
+}
+
+bounds::IVec ParseBox(const std::string& text, const bounds::Problem& p) {
+  const std::string where = "eval --problem " + p.name() + " --box";
+  const std::vector<std::string> parts = Split(text, ',');
+  if (static_cast<int>(parts.size()) != p.n())
+    throw bounds::UsageError(where + ": problem '" + p.name() + "' has state dimension " + std::to_string(p.n()) +
+                             ", got " + std::to_string(parts.size()) + " components in '" + text + "'");
+  bounds::IVec box(p.n());
+  for (int i = 0; i < p.n(); ++i) {
+    const std::string what = where + " component " + std::to_string(i + 1);
+    const std::vector<std::string> ends = Split(parts[i], ':');
+    if (ends.size() > 2) throw bounds::UsageError(what + ": expected lo:hi, got '" + parts[i] + "'");
+    const bounds::Interval lo = ParseEnclosed(ends[0], what);
+    const bounds::Interval hi = ends.size() == 2 ? ParseEnclosed(ends[1], what) : lo;
+    if (!(lo.lower() <= hi.upper()) || ParseDouble(ends[0], what) > ParseDouble(ends.back(), what))
+      throw bounds::UsageError(what + ": lower end above upper end in '" + parts[i] + "'");
+    box[i] = bounds::Interval(lo.lower(), hi.upper());
+  }
+  return box;
+}
+
+void Emit(const std::string& json, const std::string& summary, const std::string& path) {
+  if (path.empty()) {
+    std::cout << summary;
+  } else if (path == "-") {
+    std::cout << json;
+  } else {
+    std::ofstream f(path);
+    if (!f) throw bounds::UsageError("eval --json: cannot write '" + path + "'");
+    f << json;
+    if (!f) throw bounds::UsageError("eval --json: cannot write '" + path + "'");
+  }
+}
+
+int RunEval(const EvalOptions& o) {
+  const std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
+  if (o.sub != nullptr && !o.sub->remaining().empty())
+    throw bounds::UsageError("eval --problem " + p->name() + ": unexpected argument '" + o.sub->remaining().front() + "'");
+  if (o.x.empty() == o.box.empty())
+    throw bounds::UsageError("eval --problem " + p->name() + ": give exactly one of --x and --box");
+
+  std::ostringstream js, txt;
+  if (!o.x.empty()) {
+    const bounds::Vec x = ParsePoint(o.x, *p);
+    const bounds::DecayPoint d = bounds::DecayAt(*p, x);
+    std::vector<double> xs(x.data(), x.data() + x.size()), us(d.u.data(), d.u.data() + d.u.size());
+    bool degenerate = false;
+    if (const auto* e = dynamic_cast<const clf::EndiProblem*>(p.get())) {
+      degenerate = clf::MinimizeEndiG({x[0], x[1], x[2], x[3], x[4]}, true,
+                                      e->min_type_options().value_rel_tol).degenerate;
+    }
+    js << "{\n  \"problem\": " << JsonString(p->name()) << ",\n  \"x\": " << NumList(xs)
+       << ",\n  \"L\": " << Num(d.clf.value) << ",\n  \"lambda_minimizers\": " << NumList(d.clf.lambda_minimizers)
+       << ",\n  \"lambda_degenerate\": " << (degenerate ? "true" : "false") << ",\n  \"w\": " << Num(d.w)
+       << ",\n  \"u\": " << NumList(us) << ",\n  \"u_minimization\": \"" << (d.exact ? "exact" : "candidate")
+       << "\",\n  \"active_gradients\": [";
+    for (std::size_t i = 0; i < d.clf.active_gradients.size(); ++i) {
+      const bounds::Vec& g = d.clf.active_gradients[i];
+      js << (i ? ", " : "") << NumList(std::vector<double>(g.data(), g.data() + g.size()));
+    }
+    js << "]\n}\n";
+    txt.precision(17);
+    txt << "problem " << p->name() << ", x = " << NumList(xs) << "\n  L(x) = " << Num(d.clf.value) << "\n  lambda minimisers: "
+        << (d.clf.lambda_minimizers.empty() ? "(not a min-type CLF)" : NumList(d.clf.lambda_minimizers))
+        << (degenerate ? "  (degenerate: G is constant in lambda; representatives shown)" : "") << "\n  w(x) = "
+        << Num(d.w) << " (decay rate -min_u D_f L, " << (d.exact ? "exact over U" : "candidate inputs only")
+        << ")\n  minimising u = " << NumList(us) << "\n";
+    Emit(js.str(), txt.str(), o.json);
+    return std::isfinite(d.clf.value) ? kExitCertified : kExitInconclusive;
+  }
+  const bounds::IVec box = ParseBox(o.box, *p);
+  const bounds::Interval L = p->EncloseL(box);
+  const bool ok = bounds::IsFinite(L);
+  js << "{\n  \"problem\": " << JsonString(p->name()) << ",\n  \"box\": [";
+  for (int i = 0; i < box.size(); ++i) js << (i ? ", " : "") << "[" << Num(box[i].lower()) << ", " << Num(box[i].upper()) << "]";
+  js << "],\n  \"L\": {\"lo\": " << Num(ok ? L.lower() : NAN) << ", \"hi\": " << Num(ok ? L.upper() : NAN)
+     << "},\n  \"rigorous\": " << (ok ? "true" : "false") << "\n}\n";
+  txt << "problem " << p->name() << ", rigorous enclosure of L over the box\n  L in [" << Num(L.lower()) << ", "
+      << Num(L.upper()) << "]" << (ok ? "" : "  (not finite: no enclosure)") << "\n";
+  Emit(js.str(), txt.str(), o.json);
+  return ok ? kExitCertified : kExitInconclusive;
+}
+
+const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
+  auto* sub = root.add_subcommand("eval", "Evaluate L, its lambda minimisers, the decay rate w and a minimising u "
+                                          "at a point (--x), or enclose L rigorously over a box (--box)");
+  auto opts = std::make_shared<EvalOptions>();
+  opts->sub = sub;
+  sub->allow_extras();
+  sub->add_option("--problem", opts->problem, "built-in problem (endi, ni, e1 ... e5) or problem file *.yaml")->required();
+  sub->add_option("--x", opts->x, "state \"x1,...,xn\" (double evaluation)");
+  sub->add_option("--box", opts->box, "box \"lo1:hi1,...,lon:hin\" (decimal ends enclosed outward)");
+  sub->add_option("--json", opts->json, "write JSON to FILE ('-' for stdout); default: a readable summary");
+  d.OnSubcommand(sub, [opts] { return RunEval(*opts); });
+});
+
+}  // namespace
+
+}  // namespace fbv::cli
