@@ -158,27 +158,38 @@ bool MayBeZero(const I& y) {
   return !(y.lower() > 0.0 || y.upper() < 0.0);
 }
 
-// Division and negative powers, found by ADL and preferred to Boost's templates (non-templates
-// win overload resolution): empty whenever the divisor may be 0, see the file comment.
-inline Interval operator/(const Interval& x, const Interval& y) {
-  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<double, Policies>(x, y);
+// Division and negative powers, found by ADL (Policies lives in this namespace). They are
+// templates of the same shape as Boost's but with the policies fixed, so partial ordering prefers
+// them to Boost's, and (all parameters deduced) they never apply through implicit conversions.
+// Empty whenever the divisor may be 0, see the file comment.
+using FastPolicies = FastInterval::traits_type;
+template <typename T>
+boost::numeric::interval<T, Policies> operator/(const boost::numeric::interval<T, Policies>& x,
+                                                const boost::numeric::interval<T, Policies>& y) {
+  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<T, Policies>(x, y);
 }
-inline Interval operator/(double x, const Interval& y) {
-  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<double, Policies>(x, y);
+template <typename T>
+boost::numeric::interval<T, Policies> operator/(const T& x, const boost::numeric::interval<T, Policies>& y) {
+  return MayBeZero(y) ? Interval::empty() : boost::numeric::operator/<T, Policies>(x, y);
 }
-inline FastInterval operator/(const FastInterval& x, const FastInterval& y) {
-  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<double, FastInterval::traits_type>(x, y);
+template <typename T>
+boost::numeric::interval<T, FastPolicies> operator/(const boost::numeric::interval<T, FastPolicies>& x,
+                                                    const boost::numeric::interval<T, FastPolicies>& y) {
+  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<T, FastPolicies>(x, y);
 }
-inline FastInterval operator/(double x, const FastInterval& y) {
-  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<double, FastInterval::traits_type>(x, y);
+template <typename T>
+boost::numeric::interval<T, FastPolicies> operator/(const T& x, const boost::numeric::interval<T, FastPolicies>& y) {
+  return MayBeZero(y) ? FastInterval::empty() : boost::numeric::operator/<T, FastPolicies>(x, y);
 }
-inline Interval pow(const Interval& x, int n) {
+template <typename T>
+boost::numeric::interval<T, Policies> pow(const boost::numeric::interval<T, Policies>& x, int n) {
   if (n == 0) return IsEmptyEnd(x) ? Interval::empty() : Interval(1.0);
-  return n < 0 && MayBeZero(x) ? Interval::empty() : boost::numeric::pow<double, Policies>(x, n);
+  return n < 0 && MayBeZero(x) ? Interval::empty() : boost::numeric::pow<T, Policies>(x, n);
 }
-inline FastInterval pow(const FastInterval& x, int n) {
+template <typename T>
+boost::numeric::interval<T, FastPolicies> pow(const boost::numeric::interval<T, FastPolicies>& x, int n) {
   if (n == 0) return IsEmptyEnd(x) ? FastInterval::empty() : FastInterval(1.0);
-  return n < 0 && MayBeZero(x) ? FastInterval::empty() : boost::numeric::pow<double, FastInterval::traits_type>(x, n);
+  return n < 0 && MayBeZero(x) ? FastInterval::empty() : boost::numeric::pow<T, FastPolicies>(x, n);
 }
 
 }  // namespace detail
