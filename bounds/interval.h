@@ -26,7 +26,10 @@
 ///  - sqrt and log restrict to their domain: sqrt([-1, 4]) = [0, 2], log([0, 1]) = [-inf, 0],
 ///    empty when the whole interval is outside (lower end -inf for log, so never certified);
 ///  - tan over an interval that reaches a pole within rounding is the whole line [-inf, inf];
-///  - overflow gives infinite ends (exp(1000) = [DBL_MAX-ish, inf]).
+///  - overflow gives infinite ends (exp(1000) = [DBL_MAX-ish, inf]);
+///  - an interval with an infinite end is a set of reals only when the other end is finite or
+///    opposite: [inf, inf] is none, yet cos([inf, inf]) = [-1, 1]. Reject non-finite inputs at
+///    parse time (bounds/float_io.h ParseEnclosure never returns such a point).
 /// `IsFinite` is false for empty and unbounded intervals, and every Certainly* comparison is false
 /// unless both operands are finite; every Possibly* comparison is then true. Code that certifies
 /// must use Certainly* (never a negated comparison, see toolchain.md section 4). Do not combine
@@ -194,8 +197,8 @@ boost::numeric::interval<T, FastPolicies> pow(const boost::numeric::interval<T, 
 
 }  // namespace detail
 
-/// Rigorous enclosure of the rational num/den (e.g. Exact(1, 10) contains 1/10 exactly).
-/// @pre den != 0.
+/// Rigorous enclosure of the rational num/den (e.g. Exact(1, 10) contains 1/10 exactly, width 1
+/// ulp). Integers beyond 2^53 are enclosed first. den == 0 gives an empty interval.
 Interval Exact(long long num, long long den);
 
 /// Enclosure of pi.
@@ -251,9 +254,13 @@ inline Interval ScalarFrom<Interval>(const Interval& x) { return x; }
 template <>
 inline double ScalarFrom<double>(const Interval& x) { return Mid(x); }
 
-/// Runs the rounding self-test (1/3, sums of 0.1, sqrt of a literal, cos(pi_d), exp near the
-/// known bad case). Returns an empty string when rounding is correct, else a description of the
-/// first failure. The CLI refuses to certify when it fails.
+/// Runs the rounding self-test: 1/3, the sum of ten 0.1 and sqrt(2) (checked against their
+/// tightest enclosures), cos(pi_d) and [1,2] * NaN, each with literal and with run-time operands,
+/// for Interval and for FastInterval inside an UpwardScope; also that the rounding mode is
+/// round-to-nearest on entry and after Interval operations, upward inside the scope, and that
+/// Exact(1, 10) is tight. Returns an empty string when rounding is correct, else a description of
+/// the first failure. A build without -frounding-math or with -ffast-math fails it. The CLI
+/// refuses to certify when it fails.
 std::string RoundingSelfTest();
 
 }  // namespace fbv::bounds
