@@ -197,7 +197,13 @@ std::string BoundCell(const std::string& key, const json* entry, const std::stri
   if (entry == nullptr) return "—";
   if (entry->is_null()) return "<span class=\"note\">not defined</span>";
   if (entry->is_string() && !AsNumber(*entry)) return EscapeHtml(entry->get<std::string>());
-  const std::string sym = HtmlSymbol(key);
+  std::string base = key;
+  for (const std::string suffix : {"_min", "_max"}) {
+    if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      base.resize(base.size() - suffix.size());
+    }
+  }
+  const std::string sym = HtmlSymbol(base);
   std::string out;
   if (const auto number = BoundNumber(*entry, kind)) {
     const auto [value, rounding] = *number;

@@ -129,12 +129,14 @@ std::string RenderMarkdown(const json& result) {
     }
     if (!method.empty()) out += "- method: " + Md(method) + "\n";
     if (auto d = FindString(*problem, "description")) {
-      // A fenced block shows the formulas verbatim; a fence inside the text is broken up.
-      std::string text = *d;
-      for (std::size_t p = text.find("```"); p != std::string::npos; p = text.find("```", p + 2)) {
-        text.replace(p, 3, "`` `");
+      // The formulas, one per line, as an escaped block quote (no raw text reaches the output).
+      out += "\n";
+      std::size_t start = 0;
+      while (start <= d->size()) {
+        const std::size_t end = std::min(d->find('\n', start), d->size());
+        out += "> " + Md(d->substr(start, end - start)) + "\n";
+        start = end + 1;
       }
-      out += "\n```text\n" + text + "\n```\n";
     }
     out += "\n";
   }

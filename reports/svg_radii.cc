@@ -95,10 +95,9 @@ std::string RenderSvgRadii(const RadiiSpec& spec) {
     ly += 22;
   }
   out += Circle(cx, cy, 2, "fill=\"#000000\"");
-  out += "<text x=\"" + SvgNumber(lx) + "\" y=\"" + SvgNumber(h - 12) + "\" fill=\"#555555\">" +
-         EscapeHtml(log ? "circle radius proportional to log10(r) (radii span " +
-                              FormatTick(hi / lo) + "x; not to scale)"
-                        : "circle radius proportional to r (to scale)") +
+  out += "<text x=\"" + SvgNumber(lx) + "\" y=\"" + SvgNumber(h - 12) + "\" fill=\"#555555\" font-size=\"11\">" +
+         EscapeHtml(log ? "radius ∝ log10(r): not to scale (radii span " + FormatTick(hi / lo) + "x)"
+                        : "radius ∝ r (to scale)") +
          "</text>\n";
   out += "</svg>\n";
   return out;
