@@ -273,7 +273,9 @@ Interval CellLambda(int level, long long k) {
 
 }  // namespace
 
-LambdaCover EndiProblem::EncloseCover(const IVec& box) const {
+LambdaCover EndiProblem::EncloseCover(const IVec& box) const { return CoverImpl(box, nullptr); }
+
+LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, long long>>* kept_out) const {
   if (box.size() != endi::kNumStates)
     throw std::invalid_argument("endi: box of dimension " + std::to_string(box.size()) + ", expected 5");
   LambdaCover out;
@@ -396,6 +398,7 @@ LambdaCover EndiProblem::EncloseCover(const IVec& box) const {
     return std::ldexp(static_cast<double>(p.second), -p.first) < std::ldexp(static_cast<double>(q.second), -q.first);
   });
   for (const auto& [level, idx] : kept) out.cells.push_back(CellLambda(level, idx));
+  if (kept_out != nullptr) *kept_out = kept;
   out.L = Interval(lo, ub);
   return out;
 }
@@ -403,23 +406,70 @@ LambdaCover EndiProblem::EncloseCover(const IVec& box) const {
 Interval EndiProblem::EncloseL(const IVec& box) const { return EncloseCover(box).L; }
 
 std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
-  const LambdaCover cover = EncloseCover(box);
+  std::vector<std::pair<int, long long>> kept;
+  const LambdaCover cover = CoverImpl(box, &kept);
   std::vector<IVec> out;
   if (bounds::IsEmpty(cover.L)) return out;
+  const std::vector<CellData>& table = CellTable();
+  std::vector<std::array<double, 10>> per_cell;  // (lo, hi) of the 5 components
+  {
+    bounds::UpwardScope scope;
+    endi::State<FastInterval> X;
+    for (int i = 0; i < 5; ++i) X[i] = bounds::ToFast(box[i]);
+    for (const auto& [level, idx] : kept) {
+      const CellData cd = level < kTableLevels ? table[TableIndex(level, idx)] : MakeCell(level, idx);
+      const auto g = endi::GradXG(X, FI(cd.c), FI(cd.s));
+      std::array<double, 10> r;
+      for (int i = 0; i < 5; ++i) { r[2 * i] = g[i].lower(); r[2 * i + 1] = g[i].upper(); }
+      per_cell.push_back(r);
+    }
+  }
   // One gradient box per run of adjacent cells (hull of the per-cell enclosures).
   const double gap = 1e-12;
-  for (std::size_t i = 0; i < cover.cells.size();) {
-    IVec g = EncloseGradXG(box, cover.cells[i]);
+  for (std::size_t i = 0; i < per_cell.size();) {
+    std::array<double, 10> h = per_cell[i];
     std::size_t j = i + 1;
-    while (j < cover.cells.size() && cover.cells[j].lower() <= cover.cells[j - 1].upper() + gap) {
-      const IVec gj = EncloseGradXG(box, cover.cells[j]);
-      for (int r = 0; r < g.size(); ++r) g[r] = boost::numeric::hull(g[r], gj[r]);
+    while (j < per_cell.size() && cover.cells[j].lower() <= cover.cells[j - 1].upper() + gap) {
+      for (int r = 0; r < 5; ++r) {
+        h[2 * r] = std::min(h[2 * r], per_cell[j][2 * r]);
+        h[2 * r + 1] = std::max(h[2 * r + 1], per_cell[j][2 * r + 1]);
+      }
       ++j;
     }
+    IVec g(5);
+    for (int r = 0; r < 5; ++r) g[r] = Interval(h[2 * r], h[2 * r + 1]);
     out.push_back(g);
     i = j;
   }
   return out;
+}
+
+Interval EndiProblem::EncloseDini(const IVec& box, const IVec& ubox) const {
+  std::vector<std::pair<int, long long>> kept;
+  const LambdaCover cover = CoverImpl(box, &kept);
+  if (bounds::IsEmpty(cover.L) || kept.empty() || ubox.size() != 2) return Interval::empty();
+  const std::vector<CellData>& table = CellTable();
+  double lo = kInf, hi = -kInf;
+  {
+    bounds::UpwardScope scope;
+    endi::State<FastInterval> X;
+    for (int i = 0; i < 5; ++i) X[i] = bounds::ToFast(box[i]);
+    const auto f = endi::Dynamics<FastInterval>(X, {bounds::ToFast(ubox[0]), bounds::ToFast(ubox[1])});
+    for (const auto& [level, idx] : kept) {
+      const CellData cd = level < kTableLevels ? table[TableIndex(level, idx)] : MakeCell(level, idx);
+      const auto g = endi::GradXG(X, FI(cd.c), FI(cd.s));
+      FastInterval d(0.0);
+      for (int i = 0; i < 5; ++i) d += g[i] * f[i];
+      if (std::isnan(d.lower()) || std::isnan(d.upper())) {
+        lo = hi = std::numeric_limits<double>::quiet_NaN();
+        break;
+      }
+      lo = std::min(lo, d.lower());
+      hi = std::max(hi, d.upper());
+    }
+  }
+  if (std::isnan(lo)) return Interval::empty();
+  return Interval(lo, hi);
 }
 
 // ---- the rest of the Problem interface ------------------------------------------------------------

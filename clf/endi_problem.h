@@ -69,6 +69,9 @@ class EndiProblem : public MinTypeProblem {
   LambdaCover EncloseCover(const bounds::IVec& box) const override;
   bounds::Interval EncloseL(const bounds::IVec& box) const override;
   std::vector<bounds::IVec> EncloseGradients(const bounds::IVec& box) const override;
+  /// Enclosure of D_{f(x,u)} L(x) over box x ubox: [min lo, max hi] of <grad_x G(X; cell), f(X, U')>
+  /// over the surviving cells (each cell separately, in FastInterval).
+  bounds::Interval EncloseDini(const bounds::IVec& box, const bounds::IVec& ubox) const override;
 
   bool has_exact_flow() const override { return true; }
   bounds::Vec ExactFlow(const bounds::Vec& x, const bounds::Vec& u, const bounds::Vec& q,
@@ -85,6 +88,8 @@ class EndiProblem : public MinTypeProblem {
   bounds::Interval EncloseDGDLambda(const bounds::IVec& box, const bounds::Interval& lambda) const override;
 
  private:
+  /// EncloseCover, also returning the surviving cells as (level, index) of the dyadic tree.
+  LambdaCover CoverImpl(const bounds::IVec& box, std::vector<std::pair<int, long long>>* kept) const;
   std::vector<bounds::Interval> input_box_{bounds::Interval(-1.0, 1.0), bounds::Interval(-1.0, 1.0)};
 };
 
