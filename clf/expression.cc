@@ -522,7 +522,14 @@ ExpressionCompiler::NodeId ExpressionCompiler::AddOp(OpCode op, NodeId a, NodeId
   return num_nodes() - 1;
 }
 
-Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs) const {
+Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs,
+                                    const std::vector<bool>& late_inputs) const {
+  std::vector<bool> late(nodes_.size(), false);
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const Node& n = nodes_[k];
+    if (n.kind == Node::kInput) late[k] = n.index < static_cast<int>(late_inputs.size()) && late_inputs[n.index];
+    if (n.kind == Node::kOp) late[k] = late[n.a] || (n.b >= 0 && late[n.b]);
+  }
   std::vector<bool> used(nodes_.size(), false);
   for (NodeId o : outputs) used.at(static_cast<std::size_t>(o)) = true;
   for (std::size_t k = nodes_.size(); k-- > 0;) {
@@ -542,17 +549,24 @@ Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs) const {
     }
   }
   const auto first = static_cast<std::int32_t>(num_inputs_ + p.constants_.size());
-  for (std::size_t k = 0; k < nodes_.size(); ++k) {
-    if (!used[k] || nodes_[k].kind != Node::kOp) continue;
-    const Node& n = nodes_[k];
-    Instruction ins;
-    ins.op = n.op;
-    ins.a = slot[n.a];
-    ins.b = n.b >= 0 ? slot[n.b] : 0;
-    ins.power = n.power;
-    slot[k] = first + static_cast<std::int32_t>(p.code_.size());
-    p.code_.push_back(ins);
+  // Early instructions (independent of the late inputs) first; both groups keep node order,
+  // which is topological, and an early node never reads a late one.
+  for (const bool pass_late : {false, true}) {
+    for (std::size_t k = 0; k < nodes_.size(); ++k) {
+      if (!used[k] || nodes_[k].kind != Node::kOp || late[k] != pass_late) continue;
+      const Node& n = nodes_[k];
+      Instruction ins;
+      ins.op = n.op;
+      ins.a = slot[n.a];
+      ins.b = n.b >= 0 ? slot[n.b] : 0;
+      ins.power = n.power;
+      slot[k] = first + static_cast<std::int32_t>(p.code_.size());
+      p.code_.push_back(ins);
+    }
+    if (!pass_late) p.num_early_ = static_cast<int>(p.code_.size());
   }
+  p.late_.assign(static_cast<std::size_t>(num_inputs_), false);
+  for (int i = 0; i < num_inputs_ && i < static_cast<int>(late_inputs.size()); ++i) p.late_[i] = late_inputs[i];
   for (NodeId o : outputs) p.outputs_.push_back(slot[o]);
   return p;
 }

@@ -99,13 +99,21 @@ T FromConstant(const Constant& c) {
 template <typename T>
 T Pow(const T& x, int n) {
   if constexpr (std::is_same_v<T, double>) {
-    return std::pow(x, n);
+    // Repeated squaring (std::pow(double, int) goes through the much slower pow(double, double)).
+    if (n == 2) return x * x;
+    unsigned e = n < 0 ? 0u - static_cast<unsigned>(n) : static_cast<unsigned>(n);
+    double r = 1.0, b = x;
+    for (; e != 0; e >>= 1, b *= b)
+      if (e & 1u) r *= b;
+    return n < 0 ? 1.0 / r : r;
   } else if constexpr (std::is_same_v<T, bounds::Interval> ||
                        std::is_same_v<T, bounds::FastInterval>) {
+    if (n == 2) return boost::numeric::square(x);
     return boost::numeric::pow(x, n);
   } else {
     using std::pow;
-    return pow(x, n);  // the dual numbers of bounds/dual.h
+    if (n == 2) return Square(x);  // the dual numbers of bounds/dual.h (tight value enclosure)
+    return pow(x, n);
   }
 }
 
@@ -151,6 +159,16 @@ class Program {
   template <typename T>
   void Eval(const T* in, T* out, std::vector<T>& work) const;
 
+  /// As Eval, but recomputes only the instructions that depend on the late inputs (see
+  /// ExpressionCompiler::Compile): the other slots are taken from `work`.
+  /// @pre `work` holds the slots of an Eval (or EvalLate) of this program whose early inputs
+  /// equal those of `in`.
+  template <typename T>
+  void EvalLate(const T* in, T* out, std::vector<T>& work) const;
+
+  /// Number of instructions that do not depend on the late inputs (they come first).
+  int num_early() const { return num_early_; }
+
   /// Convenience: the outputs as a vector.
   template <typename T>
   std::vector<T> Eval(const std::vector<T>& in) const {
@@ -168,7 +186,12 @@ class Program {
 
  private:
   friend class ExpressionCompiler;
+  template <typename T>
+  void Run(const T* in, T* out, T* s, std::size_t first) const;
+
   int num_inputs_ = 0;
+  int num_early_ = 0;
+  std::vector<bool> late_;  // per input
   std::vector<Constant> constants_;
   std::vector<Instruction> code_;
   std::vector<std::int32_t> outputs_;
@@ -202,8 +225,10 @@ class ExpressionCompiler {
   /// The constant value of a node, if it is constant (e.g. after Parse("2*pi")).
   const Constant* ConstantValue(NodeId node) const;
 
-  /// Compiles the nodes into a program whose output k is outputs[k].
-  Program Compile(const std::vector<NodeId>& outputs) const;
+  /// Compiles the nodes into a program whose output k is outputs[k]. Instructions that do not
+  /// depend on the inputs flagged in `late_inputs` are placed first, so that Program::EvalLate
+  /// can re-evaluate for new late inputs only (e.g. lambda in a min over lambda).
+  Program Compile(const std::vector<NodeId>& outputs, const std::vector<bool>& late_inputs = {}) const;
 
   /// Number of nodes (for tests of sharing).
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
@@ -233,8 +258,6 @@ class ExpressionCompiler {
 
 template <typename T>
 void Program::Eval(const T* in, T* out, std::vector<T>& work) const {
-  using std::sin, std::cos, std::tan, std::exp, std::log, std::sqrt, std::abs, std::atan,
-      std::tanh;
   const std::size_t nslots = static_cast<std::size_t>(num_slots());
   if (work.size() < nslots) work.resize(nslots, expression_detail::FromConstant<T>(Constant{}));
   T* s = work.data();
@@ -242,9 +265,24 @@ void Program::Eval(const T* in, T* out, std::vector<T>& work) const {
   T* c = s + num_inputs_;
   for (std::size_t i = 0; i < constants_.size(); ++i)
     c[i] = expression_detail::FromConstant<T>(constants_[i]);
-  T* r = c + constants_.size();
+  Run(in, out, s, 0);
+}
+
+template <typename T>
+void Program::EvalLate(const T* in, T* out, std::vector<T>& work) const {
+  T* s = work.data();
+  for (int i = 0; i < num_inputs_; ++i)
+    if (late_[i]) s[i] = in[i];
+  Run(in, out, s, static_cast<std::size_t>(num_early_));
+}
+
+template <typename T>
+void Program::Run(const T* /*in*/, T* out, T* s, std::size_t first) const {
+  using std::sin, std::cos, std::tan, std::exp, std::log, std::sqrt, std::abs, std::atan,
+      std::tanh;
+  T* r = s + num_inputs_ + constants_.size();
   const std::size_t ncode = code_.size();
-  for (std::size_t i = 0; i < ncode; ++i) {
+  for (std::size_t i = first; i < ncode; ++i) {
     const Instruction& ins = code_[i];
     const T& a = s[ins.a];
     switch (ins.op) {

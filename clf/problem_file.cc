@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -232,6 +234,30 @@ class ExpressionClfProblem final : public FileDynamics<bounds::Problem> {
   Program L_;  // inputs x
 };
 
+/// Per-thread memo for Program::EvalLate: the slots of the last evaluation of one problem's
+/// program and its early inputs (x), so that G(x; lambda) for a new lambda at the same x only
+/// runs the lambda-dependent instructions.
+template <typename T>
+struct LateCache {
+  std::uint64_t owner = 0;
+  std::vector<double> key;
+  std::vector<T> work;
+  /// True if the memo belongs to `owner` and its key equals `key` bit for bit; else resets it.
+  bool Hit(std::uint64_t id, const std::vector<double>& k) {
+    if (owner == id && key.size() == k.size() &&
+        std::memcmp(key.data(), k.data(), k.size() * sizeof(double)) == 0)
+      return true;
+    owner = id;
+    key = k;
+    return false;
+  }
+};
+
+std::uint64_t NextProblemId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next++;
+}
+
 /// clf: {min_over: ..., expression: G}: L(x) = min over lambda of G(x; lambda).
 class MinClfProblem final : public FileDynamics<MinTypeProblem> {
  public:
@@ -244,11 +270,17 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
   double EvalG(const Vec& x, double lambda) const override {
     const int n = sys_.n();
     thread_local std::vector<double> in;
-    in.resize(static_cast<std::size_t>(n + 1));
+    thread_local LateCache<double> cache;
+    in.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) in[i] = x[i];
-    in[n] = lambda;
+    const bool hit = cache.Hit(id_, in);
+    in.push_back(lambda);
     double out = 0.0;
-    G_.Eval(in.data(), &out, Work<double>());
+    if (hit) {
+      G_.EvalLate(in.data(), &out, cache.work);
+    } else {
+      G_.Eval(in.data(), &out, cache.work);
+    }
     return out;
   }
   Vec EvalGradXG(const Vec& x, double lambda) const override {
@@ -277,11 +309,22 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
     const int n = sys_.n();
     bounds::UpwardScope upward;
     thread_local std::vector<FastInterval> in;
+    thread_local std::vector<double> key;
+    thread_local LateCache<FastInterval> cache;
     in.resize(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) in[i] = bounds::ToFast(box[i]);
+    key.resize(static_cast<std::size_t>(2 * n));
+    for (int i = 0; i < n; ++i) {
+      in[i] = bounds::ToFast(box[i]);
+      key[2 * i] = box[i].lower();
+      key[2 * i + 1] = box[i].upper();
+    }
     in[n] = bounds::ToFast(lambda);
     FastInterval out;
-    G_.Eval(in.data(), &out, Work<FastInterval>());
+    if (cache.Hit(id_, key)) {
+      G_.EvalLate(in.data(), &out, cache.work);
+    } else {
+      G_.Eval(in.data(), &out, cache.work);
+    }
     return bounds::ToInterval(out);
   }
   IVec EncloseGradXG(const IVec& box, const Interval& lambda) const override {
@@ -310,9 +353,10 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
   }
 
  private:
-  Program G_;  // inputs (x, lambda)
+  Program G_;  // inputs (x, lambda); lambda is a late input
   Interval range_;
   bool periodic_;
+  std::uint64_t id_ = NextProblemId();
 };
 
 /// clf: {piecewise_affine: mesh.txt}.
@@ -578,7 +622,12 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
       }
     }
     const std::string text = r.Scalar(expr, "clf.expression").Scalar();
-    const Program prog = lc.Compile({lc.Parse(text, r.TextAt(expr))});
+    std::vector<bool> late;  // lambda: G is re-evaluated for new lambdas at the same x
+    if (min_over) {
+      late.assign(static_cast<std::size_t>(sys.n() + 1), false);
+      late.back() = true;
+    }
+    const Program prog = lc.Compile({lc.Parse(text, r.TextAt(expr))}, late);
     std::string clf_text = "L(x) = ";
     if (min_over) {
       // Periodic when lambda enters only through sin and cos and the range is one period 2 pi.

@@ -259,6 +259,23 @@ TEST(ExpressionTest, IdenticalSubexpressionsAreShared) {
   EXPECT_DOUBLE_EQ(p.Eval(std::vector<double>{0.3})[1], 1.0);
 }
 
+TEST(ExpressionTest, EvalLateRecomputesOnlyTheLateInputs) {
+  ExpressionCompiler c;
+  c.DeclareInput("x", {});
+  c.DeclareInput("lam", {});
+  const auto g = c.Parse("x^2 + exp(x) * cos(lam) - sin(x)*lam", {});
+  const Program p = c.Compile({g}, {false, true});
+  EXPECT_EQ(p.num_early(), 3);  // x^2, exp(x), sin(x); everything else reads lam
+  std::vector<double> work;
+  double full = 0.0, late = 0.0;
+  const double in1[] = {0.7, 0.2}, in2[] = {0.7, -1.3};
+  p.Eval(in1, &full, work);
+  p.EvalLate(in2, &late, work);
+  p.Eval(in2, &full, work);
+  EXPECT_EQ(late, full);
+  EXPECT_DOUBLE_EQ(full, 0.49 + std::exp(0.7) * std::cos(-1.3) + std::sin(0.7) * 1.3);
+}
+
 TEST(ExpressionTest, ConstantsAreFolded) {
   ExpressionCompiler c;
   c.DeclareInput("x", {});

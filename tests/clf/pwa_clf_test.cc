@@ -206,22 +206,26 @@ TEST(PwaClfTest, BadMeshFiles) {
 }
 
 TEST(PwaClfTest, ExampleProblemIsACompleteProblem) {
+  // examples/pwa2d.yaml: x' = -x/2 + u, L = the interpolant of |x|^2 on the grid of step 1/4.
   const auto p = LoadProblemFile(kExamples + "pwa2d.yaml");
   EXPECT_EQ(p->n(), 2);
   EXPECT_TRUE(p->control_affine());
   EXPECT_EQ(p->InputMatrix(Vec::Zero(2)), bounds::Mat::Identity(2, 2));
+  EXPECT_EQ(p->L(Vec{{0.25, -0.5}}), 0.3125);  // a vertex
+  // Inside the cell [1/4, 1/2] x [-1/4, 0]: 0.0625 + 0.05 * 0.75 + 0.0625 * 0.8 (linear interpolation
+  // of x1^2 and x2^2 along the cell edges; |x|^2 is separable, so both triangles agree).
   const Vec x{{0.3, -0.2}};
-  EXPECT_DOUBLE_EQ(p->L(x), 0.5);
-  const IVec box = Box(Vec{{0.25, -0.5}}, Vec{{0.5, -0.25}});
-  const Interval e = p->EncloseL(box);
-  EXPECT_DOUBLE_EQ(e.lower(), 0.5);
-  EXPECT_DOUBLE_EQ(e.upper(), 1.0);
-  // Decay along the best input u = -(1, -1): D L = <(1, -1), u> = -2 on the box.
+  EXPECT_NEAR(p->L(x), 0.15, 1e-15);
+  const IVec cell = Box(Vec{{0.25, -0.5}}, Vec{{0.5, -0.25}});
+  const Interval e = p->EncloseL(cell);
+  EXPECT_NEAR(e.lower(), 0.125, 1e-15);
+  EXPECT_NEAR(e.upper(), 0.5, 1e-15);
+  // Decay along u = (-1, 1) at x: gradient (0.75, -0.25) on that cell, f = (-1.15, 1.1).
   IVec u(2);
   u << Interval(-1.0), Interval(1.0);
-  const Interval d = p->EncloseDini(box, u);
-  EXPECT_EQ(d.lower(), -2.0);
-  EXPECT_EQ(d.upper(), -2.0);
+  const Interval d = p->EncloseDini(Box(x, x), u);
+  EXPECT_TRUE(Contains(d, 0.75 * -1.15 - 0.25 * 1.1)) << d.lower() << " " << d.upper();
+  EXPECT_LT(bounds::Width(d), 1e-12);
   const auto p3 = LoadProblemFile(kExamples + "pwa3d.yaml");
   EXPECT_DOUBLE_EQ(p3->L(Vec{{0.3, -0.2, 0.1}}), 0.6);
 }
