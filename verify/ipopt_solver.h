@@ -25,8 +25,8 @@ struct NlpProblem {
 
 /// Options for one Ipopt solve.
 struct IpoptOptions {
-  double tol = 1e-10;
-  int max_iter = 200;
+  double tol = 1e-9;
+  int max_iter = 60;
 };
 
 /// The outcome of one solve.

@@ -1,0 +1,91 @@
+// `bounds-check simulate --method M --problem P --delta D --ebar E --qbar Q --runs N --T T
+//  --seed K [--json FILE] [--report FILE.html]`: sample-and-hold closed-loop simulation under
+// measurement error and disturbance (theory.md 6.3); prints M, D and the time per run.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "bounds/errors.h"
+#include "cli/command.h"
+#include "clf/registry.h"
+#include "reports/report.h"
+#include "reports/verify_json.h"
+#include "verify/simulate.h"
+
+namespace fbv::cli {
+namespace {
+
+struct SimulateCliOptions {
+  std::string method = "obc";
+  std::string problem = "endi";
+  double delta = 0.25, ebar = 0, qbar = 0, T = 20, S = 0, r = 0.1, alpha = 0.1;
+  int runs = 20;
+  int threads = 2;
+  std::uint64_t seed = 1;
+  std::string solver = "structured";
+  std::string noise = "ball";
+  std::string integrator = "auto";
+  std::string json_path, report_path;
+  bool quiet = false;
+};
+
+int RunSimulate(const SimulateCliOptions& o) {
+  const auto problem = clf::MakeProblem(o.problem);
+  verify::SimulationOptions so;
+  so.method = verify::ParseMethod(o.method);
+  so.controller.delta = o.delta;
+  so.controller.r = o.r;
+  so.controller.alpha = o.alpha;
+  if (o.solver == "structured") so.controller.path = verify::SolverPath::kStructured;
+  else if (o.solver == "ipopt") so.controller.path = verify::SolverPath::kGeneral;
+  else throw bounds::UsageError("--solver must be structured or ipopt, not '" + o.solver + "'");
+  if (o.noise != "ball" && o.noise != "sphere")
+    throw bounds::UsageError("--noise must be ball or sphere, not '" + o.noise + "'");
+  so.noise_on_sphere = o.noise == "sphere";
+  if (o.integrator == "auto") so.integrator = verify::Integrator::kAuto;
+  else if (o.integrator == "exact") so.integrator = verify::Integrator::kExact;
+  else if (o.integrator == "odeint") so.integrator = verify::Integrator::kOdeint;
+  else throw bounds::UsageError("--integrator must be auto, exact or odeint");
+  so.ebar = o.ebar, so.qbar = o.qbar, so.T = o.T, so.runs = o.runs, so.seed = o.seed;
+  so.S = o.S > 0 ? o.S : problem->defaults().S;
+  so.threads = o.threads;
+  const verify::SimulationResult result = verify::Simulate(*problem, so);
+  const nlohmann::json doc = reports::SimulateToJson(problem->name(), so, result);
+  if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
+  if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
+  if (o.json_path != "-" && !o.quiet) {
+    std::cout << "simulate " << verify::MethodName(so.method) << " on " << problem->name()
+              << ": delta " << o.delta << ", ebar " << o.ebar << ", qbar " << o.qbar << ", "
+              << so.runs << " runs of T = " << o.T << " (" << result.integrator << ")\n"
+              << "  M = " << result.M << "  D = " << result.D << "  seconds per run = "
+              << result.seconds_per_run << "\n";
+  }
+  return kExitCertified;  // no verdict: a simulation certifies nothing
+}
+
+const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
+  auto o = std::make_shared<SimulateCliOptions>();
+  auto* sub = root.add_subcommand("simulate", "Sample-and-hold simulation under ME and SD (theory.md 6)");
+  sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
+  sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
+  sub->add_option("--delta", o->delta, "sampling period (default 0.25)");
+  sub->add_option("--ebar", o->ebar, "measurement-error bound (default 0)");
+  sub->add_option("--qbar", o->qbar, "disturbance bound (default 0)");
+  sub->add_option("--runs", o->runs, "number of initial states (default 20)");
+  sub->add_option("--T", o->T, "horizon (default 20)");
+  sub->add_option("--seed", o->seed, "seed of initial states and noise (default 1)");
+  sub->add_option("--S", o->S, "norm of the initial states (default: the problem's S)");
+  sub->add_option("--r", o->r, "DiA aiming radius (default 0.1)");
+  sub->add_option("--alpha", o->alpha, "InfC parameter (default 0.1)");
+  sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
+  sub->add_option("--noise", o->noise, "ball | sphere: where e_k, q_k are drawn (default ball)");
+  sub->add_option("--integrator", o->integrator, "auto | exact | odeint (default auto)");
+  sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)");
+  sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
+  sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
+  sub->add_flag("-q,--quiet", o->quiet, "no summary on stdout");
+  dispatch.OnSubcommand(sub, [o] { return RunSimulate(*o); });
+});
+
+}  // namespace
+}  // namespace fbv::cli

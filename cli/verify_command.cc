@@ -1,0 +1,156 @@
+// `bounds-check verify --method M --problem P --samples N [--json FILE] [--report FILE.html]`:
+// the decay inequalities of theory.md section 4 on sampled states, as printed in the seed
+// ("paper") and as provable. Sampling certifies nothing; the exit code is 0 unless the input is bad.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "bounds/errors.h"
+#include "bounds/quantities.h"
+#include "cli/command.h"
+#include "clf/registry.h"
+#include "reports/report.h"
+#include "reports/verify_json.h"
+#include "verify/constants.h"
+#include "verify/lemma_checks.h"
+
+namespace fbv::cli {
+namespace {
+
+struct VerifyCliOptions {
+  std::string method = "obc";
+  std::string problem = "endi";
+  int samples = 1000;
+  double delta = 0, r = 0, alpha = 0, ebar = 0, qbar = 0, S = 0, s = 0, chi = -1;
+  std::uint64_t seed = 1;
+  std::string solver = "structured";
+  std::string constants = "auto";
+  double budget_seconds = 10;
+  std::string json_path, report_path;
+  bool quiet = false;
+};
+
+/// Constants from the certified branch and bound (bounds/quantities.h); nullopt if any is not ok.
+std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& p, double S, double s,
+                                                         double rho_m, double ebar, double budget) {
+  bounds::QuantityOptions qo;
+  qo.S = bounds::Interval(S);
+  qo.s = bounds::Interval(s);
+  qo.ehat = bounds::Interval(s / 8);
+  qo.qhat = bounds::Interval(s / 8);
+  qo.margin = rho_m;
+  qo.budget_seconds = budget;
+  const bounds::Quantities q = bounds::ComputeQuantities(p, qo);
+  for (const bounds::Quantity* x : q.All())
+    if (!x->ok()) return std::nullopt;
+  verify::LemmaConstants c;
+  c.S = S, c.s = s, c.ehat = s / 8, c.qhat = s / 8;
+  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Sstar.rigorous(), c.Lhatstar = q.Lhatstar.rigorous();
+  c.LipL = q.LipL.rigorous(), c.Lipf = q.Lipf.rigorous(), c.Mtilde = q.Mtilde.rigorous();
+  c.shat = q.shat.rigorous(), c.lhat = q.lhat.rigorous(), c.sstar = q.sstar.rigorous();
+  c.wbar = q.wbar.rigorous(), c.Rc = q.Rc;
+  // Not among the certified quantities: sup of L over B_{Sstar + ebar}, sampled.
+  c.Lhatstar_e = verify::EstimateConstants(p, S, s, s / 8, s / 8, rho_m, ebar, 2000, 7).Lhatstar_e;
+  c.Lhatstar_e = std::max(c.Lhatstar_e, c.Lhatstar);
+  c.certified = true;
+  c.source = "bounds::ComputeQuantities (certified enclosures, rigorous sides; Lhatstar_e sampled)";
+  return c;
+}
+
+int RunVerify(const VerifyCliOptions& o) {
+  const auto problem = clf::MakeProblem(o.problem);
+  const bounds::ProblemDefaults d = problem->defaults();
+  verify::LemmaCheckOptions lo;
+  lo.method = verify::ParseMethod(o.method);
+  lo.controller.delta = o.delta > 0 ? o.delta : d.delta;
+  lo.controller.r = o.r > 0 ? o.r : d.r;
+  lo.controller.alpha = o.alpha > 0 ? o.alpha : d.alpha;
+  if (o.solver == "structured") lo.controller.path = verify::SolverPath::kStructured;
+  else if (o.solver == "ipopt") lo.controller.path = verify::SolverPath::kGeneral;
+  else throw bounds::UsageError("--solver must be structured or ipopt, not '" + o.solver + "'");
+  if (o.samples < 3) throw bounds::UsageError("--samples must be at least 3");
+  if (o.ebar < 0 || o.qbar < 0) throw bounds::UsageError("--ebar and --qbar must be >= 0");
+  lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
+  const double S = o.S > 0 ? o.S : d.S, s = o.s > 0 ? o.s : d.s;
+
+  // The constants: the enlarged ball needs Mtilde and LipL, so iterate the margin twice.
+  std::optional<verify::LemmaConstants> k;
+  const auto margin = [&](const verify::LemmaConstants& c) {
+    return verify::EnlargementMargin(lo.controller.delta, c.Mtilde, o.ebar, o.qbar, lo.controller.r,
+                                     lo.controller.alpha, c.LipL);
+  };
+  const bool theory = (o.constants == "auto" || o.constants == "theory");
+  if (theory) {
+    k = verify::TheoryExampleConstants(problem->name(), 1.0);
+    for (int it = 0; k && it < 3; ++it) k = verify::TheoryExampleConstants(problem->name(), k->Sstar + margin(*k));
+    if (!k && o.constants == "theory")
+      throw bounds::UsageError("--constants theory: no theory.md section 8 values for '" + problem->name() + "'");
+  }
+  if (!k && o.constants != "certified" && o.constants != "sampled" && o.constants != "auto")
+    throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
+  verify::LemmaConstants est;
+  if (!k) {
+    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, 0.5, o.ebar, 4000, o.seed);
+    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, margin(est), o.ebar, 4000, o.seed);
+  }
+  if (!k && (o.constants == "certified" || o.constants == "auto")) {
+    try {
+      k = CertifiedConstants(*problem, S, s, margin(est), o.ebar, o.budget_seconds);
+    } catch (const std::exception& e) {
+      if (o.constants == "certified") throw;
+      if (!o.quiet) std::cerr << "bounds-check verify: certified constants failed (" << e.what() << ")\n";
+    }
+    if (!k && o.constants == "certified")
+      throw bounds::UsageError("--constants certified: a quantity could not be enclosed within the budget");
+    if (!k && !o.quiet)
+      std::cerr << "bounds-check verify: certified constants unavailable; using sampled estimates\n";
+  }
+  if (!k) k = est;
+
+  const verify::LemmaCheckReport report = verify::RunLemmaChecks(*problem, *k, lo);
+  const nlohmann::json doc = reports::VerifyToJson(problem->name(), lo, report);
+  if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
+  if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
+  if (!o.quiet) {
+    std::ostream& out = o.json_path == "-" ? std::cerr : std::cout;
+    out << "verify " << verify::MethodName(lo.method) << " on " << problem->name() << " (delta "
+        << lo.controller.delta << ", ebar " << o.ebar << ", qbar " << o.qbar << "), constants: "
+        << k->source << "\n";
+    for (const auto& c : report.checks)
+      out << "  " << std::left << std::setw(26) << c.name << std::setw(9) << c.version << std::right
+          << " samples " << std::setw(6) << c.samples << "  violations " << std::setw(6)
+          << c.violations << "  min slack " << std::setw(13) << c.min_slack
+          << (c.hypotheses_met ? "" : "  [hypotheses unmet]") << "\n";
+  }
+  return kExitCertified;  // no verdict: sampling certifies nothing
+}
+
+const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
+  auto o = std::make_shared<VerifyCliOptions>();
+  auto* sub = root.add_subcommand("verify", "Check the decay lemmas (theory.md 4) on sampled states");
+  sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
+  sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
+  sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)");
+  sub->add_option("--delta", o->delta, "sampling period (default: the problem's)");
+  sub->add_option("--r", o->r, "DiA radius (default: the problem's)");
+  sub->add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
+  sub->add_option("--ebar", o->ebar, "measurement error drawn in the ball (default 0)");
+  sub->add_option("--qbar", o->qbar, "disturbance drawn in the ball (default 0)");
+  sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)");
+  sub->add_option("--S", o->S, "starting radius (default: the problem's)");
+  sub->add_option("--s", o->s, "target radius (default: the problem's)");
+  sub->add_option("--seed", o->seed, "seed (default 1)");
+  sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
+  sub->add_option("--constants", o->constants,
+                  "auto | theory | certified | sampled (default auto: theory.md 8 for e1-e5, else certified, "
+                  "else sampled estimates)");
+  sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
+  sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
+  sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
+  sub->add_flag("-q,--quiet", o->quiet, "no table");
+  dispatch.OnSubcommand(sub, [o] { return RunVerify(*o); });
+});
+
+}  // namespace
+}  // namespace fbv::cli

@@ -1,0 +1,142 @@
+#include "reports/verify_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "bounds/errors.h"
+
+namespace fbv::reports {
+
+namespace {
+
+using nlohmann::json;
+
+json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json VecJson(const verify::Vec& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(Num(v[i]));
+  return a;
+}
+
+json Series(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(Num(x));
+  return a;
+}
+
+json ControllerJson(const verify::ControllerParams& c) {
+  return {{"delta", c.delta}, {"r", c.r}, {"alpha", c.alpha}, {"solver", verify::SolverPathName(c.path)}};
+}
+
+}  // namespace
+
+json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& o,
+                  const verify::LemmaCheckReport& report) {
+  const verify::LemmaConstants& k = report.constants;
+  json doc = {{"command", "verify"}, {"schema_version", 1}, {"problem", problem},
+              {"method", verify::MethodName(o.method)}};
+  json params = ControllerJson(o.controller);
+  params["ebar"] = o.ebar, params["qbar"] = o.qbar, params["samples"] = o.samples;
+  params["seed"] = o.seed, params["tol"] = o.tol;
+  doc["parameters"] = params;
+  doc["constants"] = {{"source", k.source}, {"certified", k.certified}, {"S", Num(k.S)}, {"s", Num(k.s)},
+                      {"ehat", Num(k.ehat)}, {"qhat", Num(k.qhat)}, {"Lhat", Num(k.Lhat)},
+                      {"Sstar", Num(k.Sstar)}, {"Lhatstar", Num(k.Lhatstar)}, {"LipL", Num(k.LipL)},
+                      {"Lipf", Num(k.Lipf)}, {"Mtilde", Num(k.Mtilde)}, {"shat", Num(k.shat)},
+                      {"lhat", Num(k.lhat)}, {"sstar", Num(k.sstar)}, {"wbar", Num(k.wbar)},
+                      {"Rc", Num(k.Rc)}};
+  json checks = json::array();
+  int paper_violated = 0, provable_violated = 0, provable_violated_hyp = 0;
+  for (const verify::CheckResult& c : report.checks) {
+    checks.push_back({{"name", c.name}, {"version", c.version}, {"inequality", c.inequality},
+                      {"samples", c.samples}, {"violations", c.violations}, {"skipped", c.skipped},
+                      {"min_slack", Num(c.min_slack)}, {"witness", VecJson(c.witness)},
+                      {"hypotheses_met", c.hypotheses_met}, {"hypotheses", c.hypotheses}});
+    if (c.violations > 0) {
+      if (c.version == "paper") ++paper_violated;
+      else if (c.hypotheses_met) ++provable_violated_hyp;
+      else ++provable_violated;
+    }
+  }
+  doc["checks"] = checks;
+  doc["summary"] = {{"paper_rows_violated", paper_violated},
+                    {"provable_rows_violated_with_hypotheses_met", provable_violated_hyp},
+                    {"provable_rows_violated_with_hypotheses_unmet", provable_violated},
+                    {"seconds", report.seconds},
+                    {"note", "sampling finds candidates only; nothing here is certified"}};
+  return doc;
+}
+
+json SimulateToJson(const std::string& problem, const verify::SimulationOptions& o,
+                    const verify::SimulationResult& r) {
+  json doc = {{"command", "simulate"}, {"schema_version", 1}, {"problem", problem},
+              {"method", verify::MethodName(o.method)}};
+  json params = ControllerJson(o.controller);
+  params["ebar"] = o.ebar, params["qbar"] = o.qbar, params["T"] = o.T, params["runs"] = o.runs;
+  params["seed"] = o.seed, params["S"] = o.S, params["noise"] = o.noise_on_sphere ? "sphere" : "ball";
+  doc["parameters"] = params;
+  doc["M"] = Num(r.M);
+  doc["D"] = Num(r.D);
+  doc["seconds_per_run"] = r.seconds_per_run;
+  doc["integrator"] = r.integrator;
+  json runs = json::array();
+  for (const verify::RunResult& run : r.runs)
+    runs.push_back({{"final_norm", Num(run.final_norm)}, {"max_norm", Num(run.max_norm)},
+                    {"seconds", run.seconds}, {"diverged", run.diverged},
+                    {"x0", VecJson(run.samples.front())}, {"x_final", VecJson(run.samples.back())}});
+  doc["runs"] = runs;
+  doc["curves"] = {{"t", Series(r.times)}, {"mean_norm", Series(r.mean_norm)}, {"std_norm", Series(r.std_norm)}};
+  return doc;
+}
+
+json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceResult& r) {
+  json doc = {{"command", "reproduce"}, {"schema_version", 1}, {"problem", o.problem}};
+  doc["parameters"] = {{"T", o.T}, {"runs", o.runs}, {"seed", o.seed}, {"r", o.r}, {"alpha", o.alpha},
+                       {"deltas", o.deltas}, {"noise_levels", o.noise_levels},
+                       {"noise", "uniform in the ball, i.i.d. per sample, same for every method"},
+                       {"initial_states", "S g/|g|, g ~ N(0, I) seeded; state 0 = (-1, 0.5, 0.2, 0.1, 0.1)"},
+                       {"metrics", "M = |mean_i x^i(T)|, D = |std_i x^i(T)| (theory.md 6.3)"},
+                       {"solver", "structured"}, {"integrator", r.integrator}};
+  json cells = json::array();
+  for (const verify::ReproduceCell& c : r.cells) {
+    json cell = {{"method", verify::MethodName(c.method)}, {"delta", c.delta}, {"ebar", c.ebar},
+                 {"qbar", c.qbar}, {"M", Num(c.M)}, {"D", Num(c.D)},
+                 {"paper_M", c.has_paper ? Num(c.paper_M) : json(nullptr)},
+                 {"paper_D", c.has_paper ? Num(c.paper_D) : json(nullptr)},
+                 {"seconds_per_run", c.seconds_per_run}};
+    if (!c.times.empty())
+      cell["curves"] = {{"t", Series(c.times)}, {"mean_norm", Series(c.mean_norm)}, {"std_norm", Series(c.std_norm)}};
+    cells.push_back(cell);
+  }
+  doc["cells"] = cells;
+  json table2 = json::array();
+  for (const verify::Table2Row& t : r.table2)
+    table2.push_back({{"method", verify::MethodName(t.method)}, {"delta", t.delta},
+                      {"seconds_per_initial_value", t.seconds_per_run},
+                      {"paper_seconds_per_initial_value", Num(t.paper_seconds)}, {"speedup", Num(t.speedup)}});
+  doc["table2"] = table2;
+  json claims = json::array();
+  for (const verify::Claim& c : r.claims)
+    claims.push_back({{"id", c.id}, {"statement", c.statement}, {"cells", c.of},
+                      {"ours_holds_in", c.ours_count}, {"paper_holds_in", c.paper_count},
+                      {"ours_holds", c.ours_holds}, {"paper_holds", c.paper_holds},
+                      {"evidence", c.evidence}});
+  doc["claims"] = claims;
+  doc["wall_seconds"] = r.wall_seconds;
+  doc["threads"] = r.threads;
+  return doc;
+}
+
+void WriteJsonTo(const json& doc, const std::string& path) {
+  if (path == "-") {
+    std::cout << doc.dump(2) << "\n";
+    return;
+  }
+  std::ofstream out(path);
+  if (!out) throw bounds::UsageError("cannot write " + path);
+  out << doc.dump(2) << "\n";
+}
+
+}  // namespace fbv::reports

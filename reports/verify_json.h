@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// JSON documents of the verification commands (schema_version 1): `verify` (lemma checks),
+/// `simulate` and `reproduce`. Non-finite numbers are written as null. Deterministic for a given
+/// result except for the timing fields (seconds_per_run, wall_seconds, seconds).
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "verify/lemma_checks.h"
+#include "verify/reproduce.h"
+#include "verify/simulate.h"
+
+namespace fbv::reports {
+
+/// {"command": "verify", "schema_version": 1, "problem", "method", "parameters", "constants",
+///  "checks": [{name, version, inequality, samples, violations, skipped, min_slack, witness,
+///  hypotheses_met, hypotheses}], "summary"}.
+nlohmann::json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& options,
+                            const verify::LemmaCheckReport& report);
+
+/// {"command": "simulate", "schema_version": 1, "problem", "method", "parameters", "M", "D",
+///  "seconds_per_run", "integrator", "runs": [{final_norm, max_norm, seconds, diverged, x0,
+///  x_final}], "curves": {"t", "mean_norm", "std_norm"}}.
+nlohmann::json SimulateToJson(const std::string& problem, const verify::SimulationOptions& options,
+                              const verify::SimulationResult& result);
+
+/// {"command": "reproduce", "schema_version": 1, "cells": [{method, delta, ebar, qbar, M, D,
+///  paper_M, paper_D, seconds_per_run, curves?}], "table2": [...], "claims": [...],
+///  "wall_seconds", "threads"}.
+nlohmann::json ReproduceToJson(const verify::ReproduceOptions& options,
+                               const verify::ReproduceResult& result);
+
+/// Writes `doc` (indented by 2) to `path`, or to stdout when path is "-". Throws
+/// bounds::UsageError when the file cannot be opened.
+void WriteJsonTo(const nlohmann::json& doc, const std::string& path);
+
+}  // namespace fbv::reports
