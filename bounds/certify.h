@@ -30,7 +30,7 @@ namespace fbv::bounds {
 struct CertifyOptions {
   std::string method = "obc";  ///< obc | dia | infc
   std::optional<Interval> S, s, ehat, qhat, delta, r, alpha;
-  std::optional<double> margin;   ///< Rc = Sstar + margin (default s)
+  std::optional<double> margin;   ///< Rc = Sstar + margin (default ehat + qhat)
   double tol = 1e-3;              ///< relative tolerance of the searches
   double budget_seconds = 8.0;    ///< wall-clock budget of one certification
   bool parallel = true;

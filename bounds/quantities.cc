@@ -282,9 +282,12 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 2. Sstar: smallest R with L > Lhat.hi on the shell R <= |x| <= R + shell.
   t0 = Now();
-  Q.shell = o.s.upper();
+  const double default_margin = (o.ehat + o.qhat).upper();
+  const double margin = o.margin ? *o.margin : default_margin;
+  Q.shell = margin > 0.0 ? margin : default_margin;
+  if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
-  Q.Sstar.note = "smallest R found with inf L > Lhat on R <= |x| <= R + s (shell)";
+  Q.Sstar.note = "smallest R found with inf L > Lhat on the shell R <= |x| <= R + margin";
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
     const double phase_end = Now() + deadline_share(0.15);
@@ -317,7 +320,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   phase("Sstar", t0);
   const double Sstar_hi = Q.Sstar.ok() ? Q.Sstar.enclosure.upper() : kInf;
-  Q.Rc = Sstar_hi + (o.margin ? *o.margin : o.s.upper());
+  Q.Rc = (Interval(Sstar_hi) + Interval(margin)).upper();
 
   // 3. Lhatstar = sup_{|x| <= Sstar} L.
   t0 = Now();

@@ -6,13 +6,13 @@
 /// Geometry, constants ball and choices [C] (documented in the report):
 ///  - Lhat = sup_{|x| <= S} L                                  rigorous side: upper
 ///  - Sstar: the smallest R found with inf over the shell R <= |x| <= R + shell of L > Lhat.hi,
-///    shell := s. Sampled states move by at most delta (Mtilde + qbar) per step, which (H4) keeps
-///    below s, so samples starting in {L <= Lhat} cannot cross the shell: they stay in B_Sstar.
+///    shell := margin (below). Sampled states move by at most delta (Mtilde + qbar) per step,
+///    which (H4) keeps below ehat + qhat, so samples starting in {L <= Lhat} cannot cross the shell: they stay in B_Sstar.
 ///    (theory.md 2.3 "S* = sup{|x| : L(x) <= Lhat}", restricted to what the proof uses.) upper
 ///  - Lhatstar = sup_{|x| <= Sstar.hi} L                       upper
-///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default s, theory.md 2.4 item 1; the
-///    fixed-point condition rho_m >= max{delta (Mtilde + qbar), ebar, r, ...} is checked by the
-///    caller: every term is below s when (H4) and the decay-domain conditions hold)
+///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default ehat + qhat, theory.md 2.4
+///    item 1; the fixed-point condition rho_m >= max{delta (Mtilde + qbar), ebar, r, ...} is
+///    checked by the caller: (H4) and ebar <= ehat already bound the OBC terms by ehat + qhat)
 ///  - LipL = sup_{B_Rc} max over pieces that can be active of |grad_x G| (Clarke bound, 2.3) upper
 ///  - Lipf = sup_{B_Rc x U} of the spectral norm of df/dx (min of Frobenius, Gershgorin on J^T J
 ///    and Collatz-Wielandt on |J|^T |J|)                        upper
@@ -70,7 +70,8 @@ struct QuantityOptions {
   Interval s{0.4};
   Interval ehat{0.05};
   Interval qhat{0.05};
-  /// Rc = Sstar.hi + margin; nullopt means margin = s.hi. 0 reproduces the seed's B_Sstar.
+  /// Rc = Sstar.hi + margin; nullopt means margin = ehat + qhat. 0 reproduces the seed's B_Sstar
+  /// (the Sstar shell then keeps the width ehat + qhat).
   std::optional<double> margin;
   double tol = 1e-3;             ///< relative tolerance of every search
   double budget_seconds = 10.0;  ///< total wall-clock budget, split over the phases
@@ -82,7 +83,7 @@ struct QuantityOptions {
 struct Quantities {
   Quantity Lhat, Sstar, Lhatstar, LipL, Lipf, Mtilde, shat, lhat, sstar, wbar;
   double Rc = 0.0;          ///< radius of the constants ball
-  double shell = 0.0;       ///< width of the Sstar shell (= s.hi)
+  double shell = 0.0;       ///< width of the Sstar shell (= the margin, or ehat + qhat if 0)
   std::optional<DecayViolation> violation;  ///< from the wbar search
   std::vector<std::string> problems;        ///< reasons a quantity could not be computed
   /// Wall time per phase, in seconds (for provenance).

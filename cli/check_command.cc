@@ -193,7 +193,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
                   "sampling period (default: the largest admissible, at most the problem's delta)");
   root.add_option("--r", o->r, "DiA aiming radius (default: the problem's)");
   root.add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
-  root.add_option("--margin", o->margin, "Rc = Sstar + margin (default s)");
+  root.add_option("--margin", o->margin, "Rc = Sstar + margin (default ehat + qhat)");
   root.add_option("--tol", o->tol, "relative tolerance of every search (default 1e-3)");
   root.add_option("--budget-seconds", o->budget_seconds, "wall-clock budget of one certification (default 8)");
   root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)");
