@@ -239,6 +239,25 @@ TEST(ReportTest, NeverCrashesOnMissingOrMistypedKeys) {
   }
 }
 
+TEST(ReportTest, RealCertifyOutputRendersItsIntervalBounds) {
+  // A document written by the certify command (intervals {lo, hi} for inputs and Table 1).
+  const std::string html = RenderHtml(LoadFixture("certify_e1_real.json"));
+  EXPECT_NE(html.find("<span class=\"verdict\">CERTIFIED</span>"), std::string::npos);
+  const std::string q = SectionText(html, "quantities");
+  // wbar = [0.1498114585876465, 0.149853515625], lower side: lo printed rounded down.
+  EXPECT_NE(q.find(">0.149811</span>"), std::string::npos);
+  EXPECT_NE(q.find("<h3>Findings</h3>"), std::string::npos);
+  const std::string t = SectionText(html, "table1");
+  // OBC provable ē = [5.352026715228399e-05, 5.352026715228401e-05], an upper limit: the lower
+  // end, rounded down.
+  EXPECT_NE(t.find("&#275; ≤ <span class=\"num\" title=\"5.352026715228399e-05\">0.0000535202</span>"),
+            std::string::npos);
+  EXPECT_NE(t.find("Parameters of this certificate"), std::string::npos);
+  EXPECT_NE(t.find("<details><summary>Other errata of the seed"), std::string::npos);
+  EXPECT_NE(SectionText(html, "problem").find("S = <span class=\"num\" title=\"[1, 1]\">1</span></td>"),
+            std::string::npos);
+}
+
 TEST(ReportTest, InventsNoNumbers) {
   // A document with no numbers yields a summary and a report body with no digits.
   const json doc = {{"command", "certify"}, {"verdict", "INCONCLUSIVE"}, {"reason", "nan"},

@@ -30,7 +30,8 @@ inline nlohmann::json LoadFixture(const std::string& name) {
 inline const std::vector<std::string>& FixtureNames() {
   static const std::vector<std::string> names = {
       "certify_e1_certified.json", "certify_e2_refuted.json", "certify_endi_partial.json",
-      "verify_endi.json", "simulate_endi.json", "reproduce_endi.json"};
+      "verify_endi.json", "simulate_endi.json", "reproduce_endi.json",
+      "certify_e1_real.json"};  // written by `bounds-check --method obc --problem e1 --json`
   return names;
 }
 
