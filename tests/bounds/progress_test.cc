@@ -2,6 +2,7 @@
 #include "bounds/progress.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <string>
 #include <thread>
