@@ -32,15 +32,9 @@ using Dt3 = CGAL::Delaunay_triangulation_3<
     K, CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_with_info_3<int, K>,
                                             CGAL::Delaunay_triangulation_cell_base_3<K>>>;
 
-/// A facet of the convex hull: its vertices and a vertex of the simplex behind it (inside).
-struct HullFacet {
-  std::vector<int> vertices;
-  int inside = 0;
-};
-
 /// Orientation of p against the facet (2-D: the line through a, b; 3-D: the plane a, b, c);
 /// exact (CGAL filtered predicates).
-int Orient(const std::vector<Vec>& v, const std::vector<int>& facet, const Vec& p) {
+int Orient(const std::vector<Vec>& v, const int* facet, const Vec& p) {
   if (p.size() == 2) {
     const K::Point_2 a(v[facet[0]][0], v[facet[0]][1]), b(v[facet[1]][0], v[facet[1]][1]);
     return static_cast<int>(CGAL::orientation(a, b, K::Point_2(p[0], p[1])));
@@ -49,6 +43,20 @@ int Orient(const std::vector<Vec>& v, const std::vector<int>& facet, const Vec& 
   const K::Point_3 b(v[facet[1]][0], v[facet[1]][1], v[facet[1]][2]);
   const K::Point_3 c(v[facet[2]][0], v[facet[2]][1], v[facet[2]][2]);
   return static_cast<int>(CGAL::orientation(a, b, c, K::Point_3(p[0], p[1], p[2])));
+}
+
+/// True if p lies in the closed simplex (exact): on the vertex's side of, or on, every facet.
+bool InSimplex(const std::vector<Vec>& v, const std::vector<int>& simplex, const Vec& p) {
+  const int n = static_cast<int>(p.size());
+  int facet[3];
+  for (int i = 0; i <= n; ++i) {
+    int k = 0;
+    for (int j = 0; j <= n; ++j)
+      if (j != i) facet[k++] = simplex[j];
+    const int side = Orient(v, facet, p);
+    if (side != 0 && side != Orient(v, facet, v[simplex[i]])) return false;
+  }
+  return true;
 }
 
 /// Solves A g = b in interval arithmetic (Gaussian elimination, pivots chosen by midpoint
@@ -81,17 +89,20 @@ bool IntervalSolve(bounds::IMat A, IVec b, IVec* g) {
 
 /// Enclosure of the orientation determinant of (facet, x) over the box X: 2-D
 /// (b - a) x (X - a), 3-D det[b - a, c - a, X - a]. Its sign tells the side of the facet.
-Interval FacetSide(const std::vector<Vec>& v, const int* facet, const IVec& X) {
+/// @pre an UpwardScope is alive (FastInterval).
+bounds::FastInterval FacetSide(const std::vector<Vec>& v, const int* facet, const IVec& X) {
+  using FI = bounds::FastInterval;
   const Vec& a = v[facet[0]];
-  const auto d = [&](int k, int j) { return Interval(v[facet[k]][j]) - Interval(a[j]); };
-  const auto x = [&](int j) { return X[j] - Interval(a[j]); };
+  const auto d = [&](int k, int j) { return FI(v[facet[k]][j]) - FI(a[j]); };
+  const auto x = [&](int j) { return bounds::ToFast(X[j]) - FI(a[j]); };
   if (X.size() == 2) return d(1, 0) * x(1) - d(1, 1) * x(0);
   return d(1, 0) * (d(2, 1) * x(2) - d(2, 2) * x(1)) - d(1, 1) * (d(2, 0) * x(2) - d(2, 2) * x(0)) +
          d(1, 2) * (d(2, 0) * x(1) - d(2, 1) * x(0));
 }
 
 /// True if the box certainly misses the simplex: for some facet, the box lies strictly on the
-/// other side from the opposite vertex (interval orientation determinants).
+/// other side from the opposite vertex (exact orientation of the vertex, interval orientation
+/// determinant of the box). @pre an UpwardScope is alive.
 bool CertainlyMisses(const std::vector<Vec>& v, const std::vector<int>& simplex, const IVec& X) {
   const int n = static_cast<int>(X.size());
   int facet[3];
@@ -99,11 +110,9 @@ bool CertainlyMisses(const std::vector<Vec>& v, const std::vector<int>& simplex,
     int k = 0;
     for (int j = 0; j <= n; ++j)
       if (j != i) facet[k++] = simplex[j];
-    IVec opposite(n);
-    for (int j = 0; j < n; ++j) opposite[j] = Interval(v[simplex[i]][j]);
-    const Interval inside = FacetSide(v, facet, opposite);
-    const Interval box = FacetSide(v, facet, X);
-    if ((inside.lower() > 0.0 && box.upper() < 0.0) || (inside.upper() < 0.0 && box.lower() > 0.0)) return true;
+    const int inside = Orient(v, facet, v[simplex[i]]);
+    const bounds::FastInterval box = FacetSide(v, facet, X);
+    if ((inside > 0 && box.upper() < 0.0) || (inside < 0 && box.lower() > 0.0)) return true;
   }
   return false;
 }
@@ -119,7 +128,6 @@ struct PwaClf::Impl {
   std::vector<Vec> vertices;
   std::vector<double> values;
   std::vector<PwaSimplex> simplices;
-  std::vector<HullFacet> hull;
   // Uniform grid of simplex bounding boxes (cells_per_dim^n cells).
   Vec grid_lo, grid_h;
   int cells_per_dim = 1;
@@ -183,29 +191,16 @@ PwaClf::PwaClf(std::vector<Vec> vertices, std::vector<double> values, const std:
       pts.emplace_back(K::Point_2(m.vertices[i][0], m.vertices[i][1]), static_cast<int>(i));
     Dt2 dt(pts.begin(), pts.end());
     if (dt.dimension() != 2) Fail(source, 0, 0, "piecewise-affine CLF: the vertices do not span R^2");
-    for (const auto f : dt.finite_face_handles()) {
+    for (const auto f : dt.finite_face_handles())
       cells.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
-      for (int i = 0; i < 3; ++i)
-        if (dt.is_infinite(f->neighbor(i)))
-          m.hull.push_back({{f->vertex((i + 1) % 3)->info(), f->vertex((i + 2) % 3)->info()}, f->vertex(i)->info()});
-    }
   } else {
     std::vector<std::pair<K::Point_3, int>> pts;
     for (std::size_t i = 0; i < m.vertices.size(); ++i)
       pts.emplace_back(K::Point_3(m.vertices[i][0], m.vertices[i][1], m.vertices[i][2]), static_cast<int>(i));
     Dt3 dt(pts.begin(), pts.end());
     if (dt.dimension() != 3) Fail(source, 0, 0, "piecewise-affine CLF: the vertices do not span R^3");
-    for (const auto c : dt.finite_cell_handles()) {
+    for (const auto c : dt.finite_cell_handles())
       cells.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
-      for (int i = 0; i < 4; ++i) {
-        if (!dt.is_infinite(c->neighbor(i))) continue;
-        HullFacet h;
-        for (int j = 0; j < 4; ++j)
-          if (j != i) h.vertices.push_back(c->vertex(j)->info());
-        h.inside = c->vertex(i)->info();
-        m.hull.push_back(h);
-      }
-    }
   }
   std::sort(cells.begin(), cells.end());
 
@@ -280,11 +275,16 @@ Interval PwaClf::LipschitzConstant() const {
 bool PwaClf::Contains(const Vec& x) const {
   const Impl& m = *impl_;
   if (x.size() != m.n || !x.allFinite()) return false;
-  for (const HullFacet& h : m.hull) {
-    const int side = Orient(m.vertices, h.vertices, x);
-    if (side != 0 && side != Orient(m.vertices, h.vertices, m.vertices[h.inside])) return false;
-  }
-  return true;
+  // The domain is the union of the simplices; the grid cell of x lists every simplex whose
+  // bounding box contains x (a point outside the grid is clamped to a boundary cell).
+  bool found = false;
+  m.ForCells(x, x, [&](int flat) {
+    for (int k : m.cells[flat]) {
+      if (found) return;
+      found = InSimplex(m.vertices, m.simplices[k].vertices, x);
+    }
+  });
+  return found;
 }
 
 bool PwaClf::ContainsBox(const IVec& box) const {
@@ -318,8 +318,14 @@ std::vector<int> PwaClf::SimplicesMeeting(const IVec& box) const {
   });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  bounds::UpwardScope upward;
   out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](int k) { return CertainlyMisses(m.vertices, m.simplices[k].vertices, box); }),
+                           [&](int k) {
+                             const PwaSimplex& s = m.simplices[k];
+                             bool inside = true;  // bounding box inside the box: it meets it
+                             for (int j = 0; j < m.n && inside; ++j) inside = lo[j] <= s.lower[j] && s.upper[j] <= hi[j];
+                             return !inside && CertainlyMisses(m.vertices, s.vertices, box);
+                           }),
             out.end());
   return out;
 }
@@ -360,18 +366,20 @@ bounds::ClfPoint PwaClf::Eval(const Vec& x) const {
 Interval PwaClf::Enclose(const IVec& box) const {
   const Impl& m = *impl_;
   if (!ContainsBox(box)) return Interval::whole();
+  const std::vector<int> meeting = SimplicesMeeting(box);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int k : SimplicesMeeting(box)) {
+  bounds::UpwardScope upward;
+  for (int k : meeting) {
     const PwaSimplex& s = m.simplices[k];
     const int v0 = s.vertices[0];
-    Interval v(m.values[v0]);
+    bounds::FastInterval v(m.values[v0]);
     // The piece over box ∩ bbox(simplex), a superset of box ∩ simplex (sound, and tight when the
     // simplices are small against the box).
     for (int j = 0; j < m.n; ++j) {
-      const Interval xj(std::max(box[j].lower(), s.lower[j]), std::min(box[j].upper(), s.upper[j]));
-      v += s.gradient[j] * (xj - Interval(m.vertices[v0][j]));
+      const bounds::FastInterval xj(std::max(box[j].lower(), s.lower[j]), std::min(box[j].upper(), s.upper[j]));
+      v += bounds::ToFast(s.gradient[j]) * (xj - bounds::FastInterval(m.vertices[v0][j]));
     }
-    if (!bounds::IsFinite(v)) return Interval::whole();
+    if (!bounds::IsFinite(bounds::ToInterval(v))) return Interval::whole();
     lo = std::min(lo, v.lower());
     hi = std::max(hi, v.upper());
   }

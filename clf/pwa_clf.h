@@ -20,7 +20,8 @@
 /// Outside the triangulated domain L is undefined, and this class never makes a value up:
 /// Eval returns NaN with no gradients, Enclose returns the whole real line and EncloseGradients a
 /// single unbounded gradient box, so a box leaving the mesh can never be certified (the
-/// containment test is exact: CGAL orientation predicates against the hull facets).
+/// containment test is exact: each box corner must lie in a simplex, by CGAL orientation
+/// predicates; the domain of a Delaunay triangulation is convex, so the box then lies in it).
 ///
 /// Mesh file format (text, '#' starts a comment, numbers are decimal literals with optional sign):
 ///
