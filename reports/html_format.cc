@@ -159,6 +159,22 @@ std::string FormatVector(const json& array) {
   return out;
 }
 
+std::string FormatBox(const json& box) {
+  if (!box.is_array()) return FormatScalar(box);
+  std::string out;
+  for (const json& side : box) {
+    if (!out.empty()) out += " × ";
+    if (side.is_array() && side.size() == 2) {
+      out += "[" + FormatScalar(side[0]) + ", " + FormatScalar(side[1]) + "]";
+    } else if (side.is_object() && side.contains("lo") && side.contains("hi")) {
+      out += "[" + FormatScalar(side["lo"]) + ", " + FormatScalar(side["hi"]) + "]";
+    } else {
+      out += FormatScalar(side);
+    }
+  }
+  return out;
+}
+
 std::optional<double> VectorNorm(const json& array) {
   if (!array.is_array() || array.empty()) return std::nullopt;
   double sum = 0.0;

@@ -81,6 +81,10 @@ std::string FormatEnclosure(std::optional<double> lo, std::optional<double> hi);
 /// "a, b, c" of the numbers in a JSON array (FormatApprox; non-numbers via FormatScalar).
 std::string FormatVector(const nlohmann::json& array);
 
+/// An input box from a JSON array of [lo, hi] pairs (or {lo, hi} objects): "[-1, 1] × [-1, 1]".
+/// Other values via FormatScalar.
+std::string FormatBox(const nlohmann::json& box);
+
 /// Euclidean norm of a JSON array of numbers; nullopt if it is not such an array.
 std::optional<double> VectorNorm(const nlohmann::json& array);
 

@@ -398,21 +398,7 @@ std::string HtmlProblemSection(const json& doc) {
     }
     body += "<table class=\"kv formulas\">\n";
     if (const json* U = Find(*problem, "U")) {
-      std::string box;
-      if (U->is_array()) {
-        for (const json& side : *U) {
-          if (!box.empty()) box += " × ";
-          if (side.is_array() && side.size() == 2) {
-            box += "[" + FormatScalar(side[0]) + ", " + FormatScalar(side[1]) + "]";
-          } else if (side.is_object() && side.contains("lo") && side.contains("hi")) {
-            box += "[" + FormatScalar(side["lo"]) + ", " + FormatScalar(side["hi"]) + "]";
-          } else {
-            box += FormatScalar(side);
-          }
-        }
-      } else {
-        box = FormatScalar(*U);
-      }
+      const std::string box = FormatBox(*U);
       body += "<tr><th>input set</th><td class=\"formula\">U = " + EscapeHtml(box) + "</td></tr>\n";
     }
     for (const auto& [key, what] : {std::pair<const char*, const char*>{"S", "starting radius"}, {"s", "target radius"}}) {

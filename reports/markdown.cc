@@ -108,7 +108,9 @@ std::string RenderMarkdown(const json& result) {
   const json* reason = Find(doc, "reason");
   if (verdict || reason) {
     out += "**Verdict: " + Md(verdict.value_or("NO VERDICT")) + "**";
-    if (reason) out += " — " + Md(FormatScalar(*reason));
+    if (reason && !(reason->is_string() && reason->get<std::string>().empty())) {
+      out += " — " + Md(FormatScalar(*reason));
+    }
     out += "\n\n";
   }
 
@@ -123,7 +125,7 @@ std::string RenderMarkdown(const json& result) {
     for (const char* k : {"n", "m"}) {
       if (problem->contains(k)) out += "- " + std::string(k) + " = " + MdScalar((*problem)[k]) + "\n";
     }
-    if (problem->contains("U")) out += "- U = " + MdScalar((*problem)["U"]) + "\n";
+    if (problem->contains("U")) out += "- U = " + Md(FormatBox((*problem)["U"])) + "\n";
     for (const char* k : {"S", "s"}) {
       if (problem->contains(k)) out += "- " + std::string(k) + " = " + MdScalar((*problem)[k]) + "\n";
     }
