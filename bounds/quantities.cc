@@ -268,11 +268,37 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const Objective Lobj = LObjective(p);
   const std::vector<Interval> U = p.input_box();
 
-  // 1. Lhat = sup_{|x| <= S} L.
+  // 0. Early counterexample search on shat/2 <= |x| <= S, which lies inside the wbar annulus
+  //    sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= S turn out to be.
   double t0 = Now();
+  {
+    const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
+    const double outer = o.S.lower();
+    if (inner > 0.0 && inner < outer) {
+      const Region early = Region::Annulus(n, inner * (1.0 + 1e-12), outer);
+      const double end = Now() + 0.2 * o.budget_seconds;
+      std::mt19937_64 gen(20250315);
+      std::normal_distribution<double> n01;
+      std::uniform_real_distribution<double> u01;
+      for (int k = 0; k < 1000 * n && !Q.violation && Now() < end; ++k) {
+        Vec x(n);
+        for (int i = 0; i < n; ++i) x[i] = n01(gen);
+        const double nx = x.norm();
+        if (!(nx > 0.0)) continue;
+        x *= (inner + (outer - inner) * u01(gen)) / nx;
+        if (!early.CertainlyContains(x)) continue;
+        const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
+        if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm()};
+      }
+    }
+  }
+  phase("counterexample search", t0);
+
+  // 1. Lhat = sup_{|x| <= S} L.
+  t0 = Now();
   Q.Lhat = MakeQuantity("Lhat", RigorousSide::kUpper);
   {
-    const BnbResult r = Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.05)));
+    const BnbResult r = Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.15)));
     Absorb(Q.Lhat, r);
     Q.Lhat.enclosure = r.enclosure;
     Q.Lhat.witness = r.witness;
@@ -290,7 +316,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.Sstar.note = "smallest R found with inf L > Lhat on the shell R <= |x| <= R + margin";
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
-    const double phase_end = Now() + deadline_share(0.15);
+    const double phase_end = Now() + deadline_share(0.2);
     const auto shell_above = [&](double R) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
       bo.threshold = tau;
@@ -327,7 +353,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
   Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
   if (Q.Sstar.ok()) {
-    const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi), SearchOptions(o, deadline_share(0.05)));
+    const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi), SearchOptions(o, deadline_share(0.08)));
     Absorb(Q.Lhatstar, r);
     Q.Lhatstar.enclosure = r.enclosure;
     Q.Lhatstar.witness = r.witness;
@@ -422,7 +448,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
   if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
     const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
-    const double phase_end = Now() + deadline_share(0.12);
+    const double phase_end = Now() + deadline_share(0.1);
     const auto ball_below = [&](double rho) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
       bo.threshold = tau;
@@ -455,7 +481,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   if (have_Rc && Q.sstar.ok()) {
     const double inner = (Interval(Q.sstar.enclosure.lower()) / Interval(2.0)).lower();
     const Region annulus = Region::Annulus(n, inner, Q.Rc);
-    const double phase_end = Now() + deadline_share(0.35);
+    const double phase_end = Now() + deadline_share(0.25);
     // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
     std::mt19937_64 gen(20250314);
     std::normal_distribution<double> n01;

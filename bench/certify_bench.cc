@@ -1,0 +1,64 @@
+// Timing of the main job (never a gate): ENDI at the paper's S, ENDI --find-S, boxes per second.
+//   build-*/bin/certify_bench --benchmark_filter=Paper
+#include <benchmark/benchmark.h>
+
+#include "bounds/branch_and_bound.h"
+#include "bounds/certify.h"
+#include "clf/registry.h"
+
+namespace {
+
+using namespace fbv;
+
+void BM_CertifyEndiAtPapersS(benchmark::State& state) {
+  auto p = clf::MakeProblem("endi");
+  bounds::CertifyOptions o;  // the CLI defaults: method obc, budget 8 s, tol 1e-3
+  for (auto _ : state) {
+    const bounds::CertifyResult r = bounds::Certify(*p, o);
+    state.counters["verdict"] = static_cast<double>(r.certificate.verdict);  // 0 C, 1 R, 2 I
+    state.counters["wbar_lo"] = r.quantities.wbar.ok() ? r.quantities.wbar.enclosure.lower() : -1.0;
+    state.counters["seconds"] = r.seconds;
+    state.SetLabel(bounds::ToString(r.certificate.verdict) + " " + r.certificate.reason);
+  }
+}
+BENCHMARK(BM_CertifyEndiAtPapersS)->Unit(benchmark::kSecond)->Iterations(3);
+
+void BM_FindSEndi(benchmark::State& state) {
+  auto p = clf::MakeProblem("endi");
+  bounds::CertifyOptions o;
+  o.budget_seconds = 20.0;
+  for (auto _ : state) {
+    const bounds::FindSResult r = bounds::FindS(*p, o, 240.0, 10);
+    state.counters["S_max"] = r.S_max ? *r.S_max : -1.0;
+    state.counters["trials"] = static_cast<double>(r.trials.size());
+    state.counters["seconds"] = r.seconds;
+    if (r.at_S_max && r.at_S_max->quantities.wbar.ok()) {
+      const auto& w = r.at_S_max->quantities.wbar.enclosure;
+      state.counters["wbar_rel_gap"] = (w.upper() - w.lower()) / std::abs(w.upper());
+    }
+    state.SetLabel(r.S_max ? "S_max found" : "no S certified: " + r.reason);
+  }
+}
+BENCHMARK(BM_FindSEndi)->Unit(benchmark::kSecond)->Iterations(1);
+
+/// Boxes per second of the branch and bound on sup L over the ball of radius S (ENDI, 5-D).
+void BM_BoxesPerSecondEndiLhat(benchmark::State& state) {
+  auto p = clf::MakeProblem("endi");
+  bounds::Objective f;
+  f.enclose = [&p](const bounds::IVec& b) { return p->EncloseL(b); };
+  bounds::BnbOptions o;
+  o.max_boxes = state.range(0);
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.max_seconds = 60.0;
+  o.parallel = state.range(1) != 0;
+  long boxes = 0;
+  for (auto _ : state) {
+    const bounds::BnbResult r = bounds::Maximize(f, bounds::Region::Ball(5, p->defaults().S), o);
+    boxes += r.boxes_processed;
+  }
+  state.SetItemsProcessed(boxes);
+}
+BENCHMARK(BM_BoxesPerSecondEndiLhat)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,216 @@
+// The main job's quantities on the built-in models (clf/): E1-E5 of theory.md section 8, ENDI
+// facts (Lipf = sqrt(1 + R^2), Lhat = 4 S^2), and >= 10^6 sampled points checked against the
+// certified ends of the enclosures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/SVD>
+
+#include "bounds/certify.h"
+#include "bounds/quantities.h"
+#include "clf/registry.h"
+
+namespace fbv::bounds {
+namespace {
+
+QuantityOptions SeedExampleOptions(double tol) {
+  QuantityOptions o;  // theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar
+  o.S = Interval(1.0);
+  o.s = Exact(2, 5);
+  o.ehat = Exact(1, 20);
+  o.qhat = Exact(1, 20);
+  o.margin = 0.0;
+  o.tol = tol;
+  o.budget_seconds = 60.0;
+  return o;
+}
+
+// The certificate's end is on the safe side of the exact value and within rel of it.
+::testing::AssertionResult SafeAndTight(const Quantity& q, double exact, double rel) {
+  if (!q.ok()) return ::testing::AssertionFailure() << q.name << " not finite (" << q.stop << ")";
+  const double v = q.rigorous();
+  const bool safe = q.side == RigorousSide::kUpper ? v >= exact : v <= exact;
+  if (!safe || std::abs(v - exact) > rel * std::abs(exact))
+    return ::testing::AssertionFailure() << q.name << " = [" << q.enclosure.lower() << ", "
+                                         << q.enclosure.upper() << "] vs exact " << exact;
+  return ::testing::AssertionSuccess();
+}
+
+TEST(CheckQuantitiesTest, BuiltinE1ToE3MatchTheorySection8) {
+  struct Row { const char* name; double Lhat, LipL, Lipf, lhat, sstar, wbar, Mtilde; };
+  for (const Row& e : {Row{"e1", 1, 2, 0, 0.09, 0.15, 0.15, 1}, Row{"e2", 1, 2, 0.5, 0.09, 0.15, 0.144375, 1.5},
+                       Row{"e3", 1, 1, 0, 0.3, 0.075, 1, 1}}) {
+    SCOPED_TRACE(e.name);
+    auto p = clf::MakeProblem(e.name);
+    const Quantities q = ComputeQuantities(*p, SeedExampleOptions(1e-8));
+    EXPECT_TRUE(SafeAndTight(q.Lhat, e.Lhat, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.Sstar, 1.0, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.Lhatstar, 1.0, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.LipL, e.LipL, 1e-6));
+    if (e.Lipf == 0) EXPECT_EQ(q.Lipf.enclosure.upper(), 0.0);
+    else EXPECT_TRUE(SafeAndTight(q.Lipf, e.Lipf, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.lhat, e.lhat, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.sstar, e.sstar, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.wbar, e.wbar, 1e-6));
+    EXPECT_TRUE(SafeAndTight(q.Mtilde, e.Mtilde, 1e-6));
+    EXPECT_FALSE(q.violation.has_value());
+  }
+}
+
+TEST(CheckQuantitiesTest, BuiltinE4MatchesTheorySection8) {
+  auto p = clf::MakeProblem("e4");
+  const Quantities q = ComputeQuantities(*p, SeedExampleOptions(1e-7));
+  EXPECT_TRUE(SafeAndTight(q.Lhat, 1, 1e-6));
+  EXPECT_TRUE(SafeAndTight(q.Sstar, 1, 1e-6));
+  EXPECT_TRUE(SafeAndTight(q.Lhatstar, 1, 1e-5));
+  // LipL uses the natural form only (no second derivatives in bounds::Problem) and its maximiser
+  // set is a whole circle: first-order convergence, so a looser tightness.
+  EXPECT_TRUE(SafeAndTight(q.LipL, 2, 5e-4));
+  EXPECT_TRUE(SafeAndTight(q.Lipf, 1, 1e-9));
+  EXPECT_TRUE(SafeAndTight(q.lhat, 0.09, 1e-6));
+  EXPECT_TRUE(SafeAndTight(q.sstar, 0.15, 1e-6));
+  EXPECT_TRUE(SafeAndTight(q.wbar, 0.15, 1e-6));
+  EXPECT_TRUE(SafeAndTight(q.Mtilde, 1 + std::sqrt(2.0), 1e-5));
+}
+
+TEST(CheckQuantitiesTest, BuiltinE5MatchesTheorySection8) {
+  auto p = clf::MakeProblem("e5");
+  QuantityOptions o = SeedExampleOptions(1e-6);
+  const Quantities q = ComputeQuantities(*p, o);
+  EXPECT_TRUE(SafeAndTight(q.Lhat, 2, 1e-5));
+  EXPECT_TRUE(SafeAndTight(q.Sstar, 2.288245611, 1e-5));
+  EXPECT_TRUE(SafeAndTight(q.Lhatstar, 10.47213595, 1e-4));
+  EXPECT_TRUE(SafeAndTight(q.LipL, 10.23334547, 1e-4));
+  EXPECT_TRUE(SafeAndTight(q.Lipf, std::sqrt(2.0), 1e-9));
+  EXPECT_TRUE(SafeAndTight(q.lhat, 0.03437694101, 1e-5));
+  EXPECT_TRUE(SafeAndTight(q.sstar, 0.06555240367, 1e-5));
+  EXPECT_TRUE(SafeAndTight(q.Mtilde, 3.531591136, 1e-4));
+  // The exact w is at least theory.md's w_NI, whose infimum is 0.001073990694: the tool's
+  // certified lower bound must be positive and may not exceed the exact infimum's upper bound.
+  ASSERT_TRUE(q.wbar.ok()) << q.wbar.stop;
+  EXPECT_GT(q.wbar.enclosure.lower(), 0.0);
+  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694);
+}
+
+TEST(CheckQuantitiesTest, EndiLhatAndLipfAtThePapersS) {
+  auto p = clf::MakeProblem("endi");
+  const double S = p->defaults().S;
+  QuantityOptions o;
+  o.S = Interval(S);
+  o.s = Exact(2, 5);
+  o.ehat = o.qhat = Exact(1, 20);
+  o.tol = 1e-4;
+  o.budget_seconds = 20.0;
+  const Quantities q = ComputeQuantities(*p, o);
+  const double four_S2 = 4 * S * S;
+  ASSERT_TRUE(q.Lhat.ok());
+  EXPECT_LE(q.Lhat.enclosure.lower(), four_S2);
+  EXPECT_GE(q.Lhat.enclosure.upper(), four_S2);
+  EXPECT_LT(Width(q.Lhat.enclosure), 1e-2 * four_S2);
+  ASSERT_TRUE(q.Lipf.ok());
+  const double exact = std::sqrt(1 + q.Rc * q.Rc);  // theory.md 6.2: Lipf(B_R) = sqrt(1 + R^2)
+  EXPECT_LE(q.Lipf.enclosure.lower(), exact);
+  EXPECT_GE(q.Lipf.enclosure.upper(), exact);
+  EXPECT_LT(Width(q.Lipf.enclosure), 1e-3 * exact);
+}
+
+// Random points in a ball / annulus of R^n (radius uniform, direction Gaussian).
+Vec Sample(std::mt19937_64& gen, int n, double inner, double outer) {
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u01;
+  Vec x(n);
+  for (int i = 0; i < n; ++i) x[i] = n01(gen);
+  return x * ((inner + (outer - inner) * u01(gen)) / x.norm());
+}
+
+// Every sampled value stays on the certified side: 10^6 points on ENDI and E5 together.
+TEST(CheckQuantitiesTest, MillionSampledPointsStayInsideCertifiedEnclosures) {
+  long checked = 0;
+  for (const char* name : {"endi", "e5"}) {
+    SCOPED_TRACE(name);
+    auto p = clf::MakeProblem(name);
+    QuantityOptions o;
+    o.S = Interval(p->defaults().S);
+    o.s = Exact(2, 5);
+    o.ehat = o.qhat = Exact(1, 20);
+    o.tol = 1e-3;
+    o.budget_seconds = 15.0;
+    const Quantities q = ComputeQuantities(*p, o);
+    const int n = p->n(), m = p->m();
+    std::mt19937_64 gen(12345);
+    std::uniform_real_distribution<double> u01;
+    const auto input = [&] {
+      Vec u(m);
+      for (int j = 0; j < m; ++j) u[j] = p->input_box()[j].lower() + u01(gen) * Width(p->input_box()[j]);
+      return u;
+    };
+    const double slack = 1e-12;
+    const int N = 100000;
+    ASSERT_TRUE(q.Lhat.ok());
+    for (int k = 0; k < N; ++k, ++checked) {
+      const Vec x = Sample(gen, n, 0.0, o.S.lower());
+      ASSERT_LE(p->L(x), q.Lhat.enclosure.upper() * (1 + slack)) << x.transpose();
+    }
+    if (q.Sstar.ok()) {
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, q.Sstar.enclosure.upper(), q.Sstar.enclosure.upper() + q.shell);
+        ASSERT_GT(p->L(x), q.Lhat.enclosure.upper() * (1 - slack)) << x.transpose();
+      }
+    }
+    if (q.Lhatstar.ok())
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, 0.0, q.Sstar.enclosure.upper());
+        ASSERT_LE(p->L(x), q.Lhatstar.enclosure.upper() * (1 + slack));
+      }
+    if (q.LipL.ok())
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, 0.0, q.Rc);
+        for (const Vec& g : p->EvalL(x).active_gradients)
+          ASSERT_LE(g.norm(), q.LipL.enclosure.upper() * (1 + slack)) << x.transpose();
+      }
+    if (q.Lipf.ok() && q.Mtilde.ok())
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, 0.0, q.Rc), u = input();
+        ASSERT_LE(p->F(x, u).norm(), q.Mtilde.enclosure.upper() * (1 + slack));
+        IVec xb(n), ub(m);
+        for (int i = 0; i < n; ++i) xb[i] = Interval(x[i]);
+        for (int j = 0; j < m; ++j) ub[j] = Interval(u[j]);
+        const IMat J = p->JacobianFx(xb, ub);
+        Mat Jd(J.rows(), J.cols());
+        for (int i = 0; i < J.rows(); ++i)
+          for (int j = 0; j < J.cols(); ++j) Jd(i, j) = Mid(J(i, j));
+        ASSERT_LE(Jd.jacobiSvd().singularValues()[0], q.Lipf.enclosure.upper() * (1 + 1e-9));
+      }
+    if (q.lhat.ok())
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, q.shat.enclosure.upper(), q.Rc);
+        ASSERT_GE(p->L(x), q.lhat.enclosure.lower() * (1 - slack)) << x.transpose();
+      }
+    if (q.sstar.ok())
+      for (int k = 0; k < N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, 0.0, q.sstar.enclosure.lower());
+        ASSERT_LE(p->L(x), q.lhat.enclosure.lower() / 4 * (1 + slack));
+      }
+    if (q.wbar.ok() && q.sstar.ok())
+      for (int k = 0; k < 2 * N; ++k, ++checked) {
+        const Vec x = Sample(gen, n, q.sstar.enclosure.lower() / 2, q.Rc);
+        // w(x) = -min over the vertices of U of min over active gradients <g, f(x, u)>
+        // (control-affine f and a box U: the minimum over U is at a vertex).
+        const ClfPoint cp = p->EvalL(x);
+        double dmin = 1e300;
+        for (int mask = 0; mask < (1 << m); ++mask) {
+          Vec u(m);
+          for (int j = 0; j < m; ++j) u[j] = (mask >> j & 1) ? p->input_box()[j].upper() : p->input_box()[j].lower();
+          const Vec f = p->F(x, u);
+          for (const Vec& g : cp.active_gradients) dmin = std::min(dmin, g.dot(f));
+        }
+        ASSERT_GE(-dmin, q.wbar.enclosure.lower() - 1e-12 * (1 + std::abs(dmin))) << x.transpose();
+      }
+  }
+  EXPECT_GE(checked, 1000000);
+}
+
+}  // namespace
+}  // namespace fbv::bounds
