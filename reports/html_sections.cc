@@ -45,6 +45,12 @@ std::string CellHtml(const json& v) {
   if (v.is_number_float()) return NumberHtml(v.get<double>(), Rounding::kNearest);
   if (IsEnclosure(v)) return EnclosureHtml(v);
   if (v.is_primitive()) return EscapeHtml(FormatScalar(v));
+  if (v.is_array() && !v.empty() && v.size() <= 64 &&
+      std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_primitive(); })) {
+    std::string exact;  // a short vector (a witness state): rounded, exact values as the tooltip
+    for (const json& e : v) exact += (exact.empty() ? "" : ", ") + (e.is_number_float() ? FormatLossless(e.get<double>()) : FormatScalar(e));
+    return "<span class=\"num\" title=\"(" + EscapeHtml(exact) + ")\">" + EscapeHtml(FormatScalar(v)) + "</span>";
+  }
   return HtmlJsonValue(v, 1);
 }
 
@@ -827,8 +833,12 @@ std::string HtmlDecaySection(const json& doc) {
 std::string HtmlChecksSection(const json& doc) {
   const json* checks = Find(doc, "checks");
   if (!checks || !checks->is_array() || checks->empty()) return "";
-  const auto cols = Columns(*checks, {"name", "version", "inequality", "samples", "violations", "skipped",
-                                      "min_slack", "witness", "hypotheses_met", "hypotheses"});
+  auto cols = Columns(*checks, {"name", "version", "samples", "violations", "skipped", "min_slack",
+                                "witness", "hypotheses_met"});
+  // The long texts go inside the name and status cells, so the table fits the page.
+  cols.erase(std::remove_if(cols.begin(), cols.end(),
+                            [](const std::string& c) { return c == "inequality" || c == "hypotheses"; }),
+             cols.end());
   std::string body =
       "<p>Decay inequalities of theory.md section 4 evaluated on sampled states. A sampled check "
       "is evidence, not a proof: \"0 violations\" means none was found among the samples. "
@@ -858,7 +868,14 @@ std::string HtmlChecksSection(const json& doc) {
     }
     body += "<tr" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + ">";
     for (const auto& c : cols) {
-      body += "<td>" + (r.is_object() && r.contains(c) ? CellHtml(r[c]) : std::string("—")) + "</td>";
+      std::string cell = r.is_object() && r.contains(c) ? CellHtml(r[c]) : std::string("—");
+      if (c == "name" && r.is_object()) {
+        if (auto q = FindString(r, "inequality"); q && !q->empty()) cell += "<div class=\"formula note\">" + EscapeHtml(*q) + "</div>";
+      }
+      body += "<td>" + cell + "</td>";
+    }
+    if (auto h = r.is_object() ? FindString(r, "hypotheses") : std::nullopt; h && !h->empty()) {
+      status += "<details><summary>hypotheses</summary><div class=\"note\">" + EscapeHtml(*h) + "</div></details>";
     }
     body += "<td>" + status + "</td></tr>\n";
   }
