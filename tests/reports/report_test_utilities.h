@@ -31,7 +31,10 @@ inline const std::vector<std::string>& FixtureNames() {
   static const std::vector<std::string> names = {
       "certify_e1_certified.json", "certify_e2_refuted.json", "certify_endi_partial.json",
       "verify_endi.json", "simulate_endi.json", "reproduce_endi.json",
-      "certify_e1_real.json"};  // written by `bounds-check --method obc --problem e1 --json`
+      // Written by the commands themselves: `bounds-check --method obc --problem e1 --json`,
+      // `verify --problem e2 --samples 300`, `simulate --problem endi --delta 0.5 --ebar 0.1
+      // --qbar 0.01 --runs 8 --T 10`.
+      "certify_e1_real.json", "verify_e2_real.json", "simulate_endi_real.json"};
   return names;
 }
 
