@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "bounds/errors.h"
+#include "clf/registry.h"
 #include "reports/html_format.h"
 #include "tests/reports/report_test_utilities.h"
 
@@ -306,6 +307,36 @@ TEST(ReportFilesTest, WritesHtmlAndMarkdownBesideIt) {
   EXPECT_EQ(test::ReadText(html_path), RenderHtml(doc));
   EXPECT_EQ(test::ReadText((dir / "e1.md").string()), RenderMarkdown(doc));
   EXPECT_THROW(WriteReportFiles(doc, (dir / "missing" / "x.html").string()), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReportFilesTest, AddsDecaySamplesOfABuiltinProblem) {
+  // The real e1 result has no decay samples; e1 is built in (x' = u, L = x^2), where the exact
+  // decay rate is w(x) = 2|x| (theory.md section 8).
+  json doc = LoadFixture("certify_e1_real.json");
+  ASSERT_FALSE(doc.contains("decay_samples"));
+  const json before = doc;
+  AddDecaySamples(doc, *clf::MakeProblem("e1"), 50);
+  const json& samples = doc["decay_samples"];
+  ASSERT_EQ(samples.size(), 50u);
+  const double inner = before["quantities"]["sstar"]["lo"].get<double>() / 2;
+  const double outer = before["parameters"]["Rc"].get<double>();
+  for (const json& p : samples) {
+    const double norm = p["norm"], w = p["w"];
+    EXPECT_GE(norm, inner);
+    EXPECT_LE(norm, outer);
+    EXPECT_NEAR(w, 2 * norm, 1e-9) << norm;
+  }
+  json again = before;
+  AddDecaySamples(again, *clf::MakeProblem("e1"), 50);
+  EXPECT_EQ(again, doc);  // deterministic
+  // WriteReportFiles adds them for built-ins, so the decay plot appears.
+  const auto dir = std::filesystem::temp_directory_path() / ("fbv_decay_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  WriteReportFiles(before, (dir / "e1.html").string());
+  const std::string html = test::ReadText((dir / "e1.html").string());
+  EXPECT_NE(html.find("computed by the report writer at 300 states"), std::string::npos);
+  EXPECT_GE(Count(SectionText(html, "decay"), "<circle"), 300);
   std::filesystem::remove_all(dir);
 }
 
