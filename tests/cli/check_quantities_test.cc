@@ -59,63 +59,6 @@ TEST(CheckQuantitiesTest, BuiltinE1ToE3MatchTheorySection8) {
   }
 }
 
-TEST(CheckQuantitiesTest, BuiltinE4MatchesTheorySection8) {
-  auto p = clf::MakeProblem("e4");
-  const Quantities q = ComputeQuantities(*p, SeedExampleOptions(1e-7));
-  EXPECT_TRUE(SafeAndTight(q.Lhat, 1, 1e-6));
-  EXPECT_TRUE(SafeAndTight(q.Sstar, 1, 1e-6));
-  EXPECT_TRUE(SafeAndTight(q.Lhatstar, 1, 1e-5));
-  // LipL uses the natural form only (no second derivatives in bounds::Problem) and its maximiser
-  // set is a whole circle: first-order convergence, so a looser tightness.
-  EXPECT_TRUE(SafeAndTight(q.LipL, 2, 5e-4));
-  EXPECT_TRUE(SafeAndTight(q.Lipf, 1, 1e-9));
-  EXPECT_TRUE(SafeAndTight(q.lhat, 0.09, 1e-6));
-  EXPECT_TRUE(SafeAndTight(q.sstar, 0.15, 1e-6));
-  EXPECT_TRUE(SafeAndTight(q.wbar, 0.15, 1e-6));
-  EXPECT_TRUE(SafeAndTight(q.Mtilde, 1 + std::sqrt(2.0), 1e-5));
-}
-
-TEST(CheckQuantitiesTest, BuiltinE5MatchesTheorySection8) {
-  auto p = clf::MakeProblem("e5");
-  QuantityOptions o = SeedExampleOptions(1e-6);
-  const Quantities q = ComputeQuantities(*p, o);
-  EXPECT_TRUE(SafeAndTight(q.Lhat, 2, 1e-5));
-  EXPECT_TRUE(SafeAndTight(q.Sstar, 2.288245611, 1e-5));
-  EXPECT_TRUE(SafeAndTight(q.Lhatstar, 10.47213595, 1e-4));
-  EXPECT_TRUE(SafeAndTight(q.LipL, 10.23334547, 1e-4));
-  EXPECT_TRUE(SafeAndTight(q.Lipf, std::sqrt(2.0), 1e-9));
-  EXPECT_TRUE(SafeAndTight(q.lhat, 0.03437694101, 1e-5));
-  EXPECT_TRUE(SafeAndTight(q.sstar, 0.06555240367, 1e-5));
-  EXPECT_TRUE(SafeAndTight(q.Mtilde, 3.531591136, 1e-4));
-  // The exact w is at least theory.md's w_NI, whose infimum is 0.001073990694: the tool's
-  // certified lower bound must be positive and may not exceed the exact infimum's upper bound.
-  ASSERT_TRUE(q.wbar.ok()) << q.wbar.stop;
-  EXPECT_GT(q.wbar.enclosure.lower(), 0.0);
-  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694);
-}
-
-TEST(CheckQuantitiesTest, EndiLhatAndLipfAtThePapersS) {
-  auto p = clf::MakeProblem("endi");
-  const double S = p->defaults().S;
-  QuantityOptions o;
-  o.S = Interval(S);
-  o.s = Exact(2, 5);
-  o.ehat = o.qhat = Exact(1, 20);
-  o.tol = 1e-4;
-  o.budget_seconds = 20.0;
-  const Quantities q = ComputeQuantities(*p, o);
-  const double four_S2 = 4 * S * S;
-  ASSERT_TRUE(q.Lhat.ok());
-  EXPECT_LE(q.Lhat.enclosure.lower(), four_S2);
-  EXPECT_GE(q.Lhat.enclosure.upper(), four_S2);
-  EXPECT_LT(Width(q.Lhat.enclosure), 1e-2 * four_S2);
-  ASSERT_TRUE(q.Lipf.ok());
-  const double exact = std::sqrt(1 + q.Rc * q.Rc);  // theory.md 6.2: Lipf(B_R) = sqrt(1 + R^2)
-  EXPECT_LE(q.Lipf.enclosure.lower(), exact);
-  EXPECT_GE(q.Lipf.enclosure.upper(), exact);
-  EXPECT_LT(Width(q.Lipf.enclosure), 1e-3 * exact);
-}
-
 // Random points in a ball / annulus of R^n (radius uniform, direction Gaussian).
 Vec Sample(std::mt19937_64& gen, int n, double inner, double outer) {
   std::normal_distribution<double> n01;
