@@ -133,9 +133,10 @@ Vec ProxDescent(const bounds::Problem& problem, const Vec& x, double alpha, Vec 
   Vec g;
   double f = phi(y, &g);
   double t = a2 / 2;
-  for (int iter = 0; iter < 200; ++iter) {
+  const double gtol2 = 1e-20 * (1 + (y - x).squaredNorm() / (a2 * a2));
+  for (int iter = 0; iter < 3000; ++iter) {
     const double gn2 = g.squaredNorm();
-    if (gn2 < 1e-26) break;
+    if (gn2 < gtol2) break;
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
       const Vec trial = y - t * g;
@@ -148,10 +149,8 @@ Vec ProxDescent(const bounds::Problem& problem, const Vec& x, double alpha, Vec 
       t /= 2;
     }
     if (!accepted) break;
-    const double previous = f;
     f = phi(y, &g);
     t *= 2.0;
-    if (previous - f < 1e-15 * std::max(1.0, std::abs(f))) break;
   }
   *value = f;
   return y;

@@ -223,6 +223,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
     add("DiA-1", "paper", "<theta, v/r> <= D_theta L(z*)/LipL for the decay direction theta at z*",
         [=](const Context& c) -> P {
           const Vec& z = c.step0.z_star;
+          if (c.x.norm() <= r) return std::nullopt;  // z* minimises over the ball only if |x| > r
           Vec u;
           const double w = PointwiseDecay(*prob, z, &u);
           if (!(w > 0)) return std::nullopt;  // precondition D_theta L(z*) < 0
@@ -231,7 +232,8 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
         }, true, "");
     add("DiA-1", "provable", "<f(x,u), v>/r <= -(wbar/LipL - Lipf r) (|z*| >= sstar/2, f(z*,U) convex)",
         [=](const Context& c) -> P {
-          if (c.step0.z_star.norm() < k.sstar / 2 || !prob->control_affine()) return std::nullopt;
+          if (c.x.norm() <= r || c.step0.z_star.norm() < k.sstar / 2 || !prob->control_affine())
+            return std::nullopt;
           return std::pair{c.step0.objective / r, -(wbar / LipL - Lipf * r)};
         }, common_ok, common);
     add("DiA-2", "paper", "|x+ - z*| <= r (implicit in delta <= delta-bar)",
@@ -247,7 +249,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
         }, paper_ok, paper_hyp);
     add("DiA-3", "provable", "V_r(x+) - V_r(x) <= 0 when |x+ - z*| <= r",
         [=](const Context& c) -> P {
-          if ((c.xplus_q - c.step0.z_star).norm() > r) return std::nullopt;
+          if ((c.xplus_q - c.step0.z_star).norm() > r || c.xplus_q.norm() <= r) return std::nullopt;
           return std::pair{V_r(c.xplus_q, (c.step0.z_star - c.xplus_q)) - c.step0.V_r, 0.0};
         }, true, "");
     add("Thm 1", "paper", "L(x+) - L(x) <= 2 LipL r - delta wbar/2 (E6)",
@@ -418,7 +420,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
     q.inequality = "(wbar/(delta LipL)) (delta/8 - (1 + delta Lipf)/16) >= 0 (E12: wrong, negative)";
     q.samples = 1;
     q.min_slack = SeedCombinedQbar(wbar, LipL, Lipf, delta);
-    q.violations = q.min_slack < 0 ? 1 : 0;
+    q.violations = q.min_slack >= 0 ? 0 : 1;
     report.checks.push_back(q);
   }
   if (opt.method == Method::kDia) {
@@ -429,7 +431,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
     d.samples = 1;
     const DiaFeasibility f = DiaRemark1(k, r, true);
     d.min_slack = f.root - f.delta_min;
-    d.violations = d.min_slack < 0 ? 1 : 0;
+    d.violations = d.min_slack >= 0 ? 0 : 1;  // NaN (wbar <= 0) is infeasible too
     report.checks.push_back(d);
   }
   report.constants = k;
