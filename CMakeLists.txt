@@ -41,12 +41,14 @@ if(FBV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# Git commit for provenance in reports.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE FBV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FBV_GIT_COMMIT)
-  set(FBV_GIT_COMMIT "unknown")
-endif()
+# Version and git commit for provenance: regenerated at every build into one small .cc
+# (bounds/version.h), so that a new commit does not recompile the tree.
+set(FBV_VERSION_CC ${CMAKE_BINARY_DIR}/generated/version.cc)
+add_custom_target(fbv_version_gen
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_SOURCE_DIR} -DDST=${FBV_VERSION_CC}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${FBV_VERSION_CC}
+  COMMENT "Recording the git commit")
 
 # Dependency order: bounds <- clf <- verify <- reports <- cli.
 add_subdirectory(bounds)

@@ -4,6 +4,7 @@
 
 #include "bounds/errors.h"
 #include "bounds/interval.h"
+#include "bounds/version.h"
 #include "cli/command.h"
 
 namespace fbv::cli {
@@ -22,7 +23,7 @@ bool Register(Setup setup) {
 const std::vector<Setup>& RegisteredSetups() { return Setups(); }
 
 std::string VersionText() {
-  std::string v = std::string("bounds-check ") + FBV_VERSION + " (commit " + FBV_GIT_COMMIT + ")\n";
+  std::string v = std::string("bounds-check ") + bounds::Version() + " (commit " + bounds::GitCommit() + ")\n";
   v += std::string("compiler: ") + __VERSION__ + "\n";
   v += "interval arithmetic: Boost.Interval rounded_arith_opp, -frounding-math, checking_base "
        "(NaN propagates as empty)\n";

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "bounds/table1.h"
+#include "bounds/version.h"
 
 namespace fbv::reports {
 
@@ -133,8 +134,8 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
                      {"ebar", IntervalJson(r.ebar)},   {"qbar", IntervalJson(r.qbar)}};
   json phases = json::object();
   for (const auto& [name, sec] : r.phase_seconds) phases[name] = sec;
-  j["provenance"] = {{"version", FBV_VERSION},
-                     {"git_commit", FBV_GIT_COMMIT},
+  j["provenance"] = {{"version", bounds::Version()},
+                     {"git_commit", bounds::GitCommit()},
                      {"command_line", pv.command_line},
                      {"budgets", {{"budget_seconds", pv.budget_seconds},
                                   {"find_S_budget_seconds", pv.find_S_budget_seconds}}},
