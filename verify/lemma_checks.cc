@@ -321,9 +321,19 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
           // Both sides as one slack: min(gap, bound - gap) >= 0  <=>  lhs = max(-gap, gap - bound) <= 0.
           return std::pair{std::max(-gap, gap - a2 * LipL * LipL / 2), 0.0};
         }, true, "");
-    add("InfC aux decay", "provable", "<zeta, f(y,u)> <= -w(y)",
+    // y is an iterative (inexact) minimiser, so zeta is a gradient of L at y only up to the
+    // stationarity residual rho = max_i |zeta - g_i(y)|: then <zeta, f(y,u_zeta)> <=
+    // <g_i, f(y,u_w)> + rho |f(y,u_w)|, i.e. -w(y) + rho |f(y,u_w)| (exact minimiser: rho = 0).
+    add("InfC aux decay", "provable", "<zeta, f(y,u)> <= -w(y) + rho |f(y,u_w)|",
         [=](const Context& c) -> P {
-          return std::pair{c.step_hat.objective, -PointwiseDecay(*prob, c.step_hat.y_alpha, nullptr)};
+          const Vec& y = c.step_hat.y_alpha;
+          Vec u_w;
+          const double w = PointwiseDecay(*prob, y, &u_w);
+          double rho = 0.0;
+          for (const Vec& g : prob->EvalL(y).active_gradients)
+            rho = std::max(rho, (c.step_hat.zeta - g).norm());
+          const double excess = u_w.size() == prob->m() ? rho * prob->F(y, u_w).norm() : 0.0;
+          return std::pair{c.step_hat.objective, -w + excess};
         }, true, "");
   }
 
