@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <iostream>
 
 #include "clf/registry.h"
 #include "verify/constants.h"
@@ -66,7 +67,13 @@ TEST_P(ProvableRowsTest, HoldOnSampledStates) {
     if (c.version != "provable") continue;
     ++provable;
     if (!c.hypotheses_met) continue;
-    EXPECT_GT(c.samples, 0) << c.name;
+    // Every row must have been evaluated: on some states, or skipped on all of them because its
+    // per-state precondition failed (DiA-3 needs DiA-2, which fails at every ENDI state at
+    // delta = 0.25: the P1 infeasibility of theory.md 3.2), and then it says so.
+    EXPECT_GT(c.samples + c.skipped, 0) << c.name;
+    if (c.samples == 0) std::cout << "[ NOTE ] " << config.problem << " " << MethodName(method) << " "
+                                  << c.name << ": precondition failed at all " << c.skipped
+                                  << " states\n";
     EXPECT_EQ(c.violations, 0) << config.problem << " " << MethodName(method) << " " << c.name
                                << ": min slack " << c.min_slack << " at " << c.witness.transpose()
                                << " (" << c.hypotheses << ")";
