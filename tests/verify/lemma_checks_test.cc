@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <iostream>
+#include <string>
 
 #include "clf/registry.h"
 #include "verify/constants.h"
@@ -67,13 +67,15 @@ TEST_P(ProvableRowsTest, HoldOnSampledStates) {
     if (c.version != "provable") continue;
     ++provable;
     if (!c.hypotheses_met) continue;
-    // Every row must have been evaluated: on some states, or skipped on all of them because its
-    // per-state precondition failed (DiA-3 needs DiA-2, which fails at every ENDI state at
-    // delta = 0.25: the P1 infeasibility of theory.md 3.2), and then it says so.
-    EXPECT_GT(c.samples + c.skipped, 0) << c.name;
-    if (c.samples == 0) std::cout << "[ NOTE ] " << config.problem << " " << MethodName(method) << " "
-                                  << c.name << ": precondition failed at all " << c.skipped
-                                  << " states\n";
+    // Pinned exception, itself an assertion: at delta = 0.25 DiA-2 (|x+ - z*| <= r) fails at every
+    // ENDI state (the P1 infeasibility of theory.md 3.2), so DiA-3, which presupposes DiA-2, must be
+    // skipped at every state. Every other row must have been evaluated on some states.
+    if (std::string(config.problem) == "endi" && method == Method::kDia && c.name == "DiA-3") {
+      EXPECT_EQ(c.samples, 0) << "DiA-2 held somewhere for ENDI at delta = 0.25; revisit this pin";
+      EXPECT_GT(c.skipped, 0) << c.name;
+    } else {
+      EXPECT_GT(c.samples, 0) << config.problem << " " << MethodName(method) << " " << c.name;
+    }
     EXPECT_EQ(c.violations, 0) << config.problem << " " << MethodName(method) << " " << c.name
                                << ": min slack " << c.min_slack << " at " << c.witness.transpose()
                                << " (" << c.hypotheses << ")";
