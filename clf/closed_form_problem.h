@@ -112,12 +112,13 @@ class ClosedFormProblem : public bounds::Problem {
  protected:
   /// Clarke-gradient enclosure over a box, by the interval dual.
   virtual bounds::IVec GradientOver(const bounds::IVec& box) const {
-    using D = bounds::Dual<bounds::Interval, kN>;
+    using D = bounds::Dual<bounds::FastInterval, kN>;
+    bounds::UpwardScope upward;
     std::array<D, kN> xd;
-    for (int i = 0; i < kN; ++i) xd[i] = D::Variable(box[i], i);
+    for (int i = 0; i < kN; ++i) xd[i] = D::Variable(bounds::ToFast(box[i]), i);
     const D l = Model::template L<D>(xd);
     bounds::IVec g(kN);
-    for (int i = 0; i < kN; ++i) g[i] = l.d[i];
+    for (int i = 0; i < kN; ++i) g[i] = bounds::ToInterval(l.d[i]);
     return g;
   }
 

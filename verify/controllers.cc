@@ -149,7 +149,11 @@ Vec ProxDescent(const bounds::Problem& problem, const Vec& x, double alpha, Vec 
       t /= 2;
     }
     if (!accepted) break;
+    const double f_old = f;
     f = phi(y, &g);
+    // Armijo's required decrease falls below the rounding of f near the minimiser: stop once a step
+    // gains no more than rounding noise instead of accepting steps that do nothing.
+    if (f_old - f <= 1e-15 * (1 + std::abs(f))) break;
     t *= 2.0;
   }
   *value = f;

@@ -2,6 +2,8 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <malloc.h>
+
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -30,7 +32,7 @@ class Nlp : public Ipopt::TNLP {
     n = static_cast<Index>(start_.size());
     m = problem_.sphere_center ? 1 : 0;
     nnz_jac_g = m * n;
-    nnz_h_lag = 0;
+    nnz_h_lag = n * (n + 1) / 2;
     index_style = C_STYLE;
     return true;
   }
@@ -75,6 +77,37 @@ class Nlp : public Ipopt::TNLP {
     }
     return true;
   }
+  /// Lower triangle of obj_factor * Hessian(objective) + lambda * Hessian(sphere constraint); the
+  /// objective's Hessian by central differences of its gradient (symmetrised). Ipopt converges in
+  /// far fewer iterations than with its limited-memory approximation.
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda, bool,
+              Index, Index* i_row, Index* j_col, Number* values) override {
+    if (values == nullptr) {
+      Index k = 0;
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j <= i; ++j) i_row[k] = i, j_col[k] = j, ++k;
+      return true;
+    }
+    Eigen::MatrixXd H(n, n);
+    Eigen::VectorXd xp = Eigen::Map<const Eigen::VectorXd>(x, n), gp(n), gm(n);
+    for (Index j = 0; j < n; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+      xp[j] = x[j] + h;
+      problem_.objective(xp, &gp);
+      xp[j] = x[j] - h;
+      problem_.objective(xp, &gm);
+      xp[j] = x[j];
+      H.col(j) = (gp - gm) / (2 * h);
+    }
+    Index k = 0;
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j <= i; ++j) {
+        double v = obj_factor * 0.5 * (H(i, j) + H(j, i));
+        if (m == 1 && i == j) v += 2.0 * lambda[0];
+        values[k++] = v;
+      }
+    return H.allFinite();
+  }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number obj,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -93,11 +126,19 @@ class Nlp : public Ipopt::TNLP {
 };
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptOptions& options) {
+  // MUMPS allocates and frees its workspace at every factorisation; with glibc's default
+  // thresholds each solve then grows and trims the heap (page faults dominated the profile).
+  static const bool heap_tuned = [] {
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    return true;
+  }();
+  (void)heap_tuned;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetStringValue("linear_solver", "mumps");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", "exact");
   app->Options()->SetNumericValue("tol", options.tol);
   app->Options()->SetIntegerValue("max_iter", options.max_iter);
   // Initialize("") keeps Ipopt from reading ./ipopt.opt (toolchain.md section 5).

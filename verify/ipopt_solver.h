@@ -5,7 +5,7 @@
 /// Ipopt 3.11 is not thread-safe (toolchain.md section 5: two concurrent solves crash), so every
 /// solve takes one process-wide mutex. Ipopt is configured silently (print_level 0, sb yes), never
 /// reads ./ipopt.opt (Initialize("")), uses MUMPS (the only linear solver of the Debian build) and
-/// a limited-memory Hessian. Its answers are candidates only; nothing is certified from them.
+/// an exact Hessian (central differences of the objective gradient). Its answers are candidates only; nothing is certified from them.
 
 #include <Eigen/Core>
 #include <functional>

@@ -78,9 +78,10 @@ TEST(ControllersTest, BangBangMatchesIpoptForTheLinearInputProblem) {
     MinimizeLinearOverU(*p, x, g, SolverPath::kStructured, &vs);
     MinimizeLinearOverU(*p, x, g, SolverPath::kGeneral, &vg);
     // Bang-bang is the exact minimum of this LP; Ipopt's interior-point iterate stops just inside
-    // the box (measured gaps up to 4e-3), so it is never better and close.
+    // the box (with the exact Hessian, relative gaps up to 7e-11 on 2,000 states), so it is never
+    // better and agrees to 1e-6.
     EXPECT_LE(vs, vg + 1e-12 * (1 + std::abs(vs)));
-    EXPECT_NEAR(vs, vg, 1e-2 * (1 + std::abs(vs)));
+    EXPECT_NEAR(vs, vg, 1e-6 * (1 + std::abs(vs)));
   }
 }
 
