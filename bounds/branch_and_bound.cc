@@ -10,6 +10,8 @@
 #include <queue>
 #include <stdexcept>
 
+#include "bounds/progress.h"
+
 namespace fbv::bounds {
 
 namespace {
@@ -293,10 +295,18 @@ BnbResult Maximize(const Objective& f, const Region& region, const BnbOptions& o
     return hi;
   };
 
+  if (o.progress) {
+    o.progress->SetPhase(o.progress_label, static_cast<std::uint64_t>(std::max(0L, o.max_boxes)), "boxes");
+    o.progress->SetTimeBudget(o.max_seconds);
+  }
   res.stop = BnbStop::kConverged;
   while (true) {
     res.max_queue = std::max<long>(res.max_queue, static_cast<long>(queue.size()));
     const double hi = current_hi();
+    if (o.progress) {
+      o.progress->SetDone(static_cast<std::uint64_t>(res.boxes_processed));
+      if (std::isfinite(hi - lo)) o.progress->SetGap(hi - lo);
+    }
     if (o.threshold && (hi < *o.threshold || lo >= *o.threshold)) {
       res.stop = BnbStop::kDecided;
       break;

@@ -18,6 +18,10 @@
 ///
 /// Parallel: each round pops a batch of the best boxes, bisects them and evaluates the children on
 /// all cores (oneTBB). The callbacks must be thread-safe (bounds::Problem is, for const calls).
+///
+/// Progress: with BnbOptions::progress, each search is one phase (`progress_label`, counted in
+/// boxes out of max_boxes, ETA from the box and time budgets) and each round updates the count
+/// and the gap hi - lo from the round's thread (one relaxed store and one clock read per round).
 
 #include <functional>
 #include <optional>
@@ -26,6 +30,8 @@
 #include "bounds/problem.h"
 
 namespace fbv::bounds {
+
+class Progress;
 
 /// The search region: `box`, intersected with {inner <= |x_{0..ball_dims-1}| <= outer} unless
 /// kind is kBox. Radii in the units of those coordinates ([x]).
@@ -79,6 +85,10 @@ struct BnbOptions {
   /// One-sided early stop. Maximize: stop once a point value >= this is attained (lo >= it).
   /// Minimize: once a point value <= this is attained (hi <= it). Used to stop at a counterexample.
   std::optional<double> stop_at_point;
+  /// Optional progress reporter (not owned; bounds/progress.h). Informational only.
+  Progress* progress = nullptr;
+  /// The phase name shown on the progress line (e.g. the quantity being enclosed).
+  std::string progress_label = "branch-and-bound";
 };
 
 /// Why the search stopped.

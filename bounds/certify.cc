@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -232,6 +233,7 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   qo.margin = o.margin;
   qo.tol = o.tol;
   qo.parallel = o.parallel;
+  qo.progress = o.progress;
   qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
   r.quantities = ComputeQuantities(p, qo);
   r.phase_seconds = r.quantities.phase_seconds;
@@ -279,6 +281,8 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
     bo.rel_tol = o.tol;
     bo.abs_tol = 0.0;
     bo.parallel = o.parallel;
+    bo.progress = o.progress;
+    bo.progress_label = "A2";
     bo.max_seconds = std::max(0.05, o.budget_seconds - (Now() - t_start));
     bo.threshold = r.quantities.wbar.enclosure.lower() / 2.0;
     const double inner = (Interval(r.quantities.sstar.enclosure.lower()) / Interval(2.0)).lower();
@@ -313,6 +317,15 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
   co.budget_seconds = std::max(0.5, budget_seconds / planned);
   const auto trial = [&](double S) {
     co.S = Interval(S);
+    if (o.progress) {
+      char S_text[32];
+      std::snprintf(S_text, sizeof S_text, "%.6g", S);
+      std::string context = "find-S step " + std::to_string(out.trials.size() + 1) + "/" +
+                            std::to_string(max_trials) + ", S = " + S_text;
+      if (!out.trials.empty()) context += ", last " + ToString(out.trials.back().verdict);
+      context += ", " + FormatDuration(std::max(0.0, budget_seconds - (Now() - t_start))) + " left";
+      o.progress->SetContext(context);
+    }
     CertifyResult r = Certify(p, co);
     FindSTrial tr;
     tr.S = S;
@@ -368,6 +381,7 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
     out.reason = std::isfinite(hi) ? "bracket [" + std::to_string(lo) + ", " + std::to_string(hi) + ")"
                                    : "certified up to the largest S tried";
   }
+  if (o.progress) o.progress->SetContext("");
   out.seconds = Now() - t_start;
   return out;
 }

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "bounds/table1.h"
 #include "bounds/verdict.h"
@@ -34,6 +35,9 @@ struct CertifyOptions {
   double tol = 1e-3;              ///< relative tolerance of the searches
   double budget_seconds = 8.0;    ///< wall-clock budget of one certification
   bool parallel = true;
+  /// Optional progress reporter (not owned, bounds/progress.h): every branch and bound is a phase
+  /// named after its quantity; FindS sets the context "find-S step k/K, S = ..., last VERDICT".
+  Progress* progress = nullptr;
   /// A message for invalid options (unknown method, non-positive radii), nullopt when valid.
   std::optional<std::string> Validate() const;
 };

@@ -116,8 +116,10 @@ void Absorb(Quantity& q, const BnbResult& r) {
   q.stop = ToString(r.stop);
 }
 
-BnbOptions SearchOptions(const QuantityOptions& o, double seconds) {
+BnbOptions SearchOptions(const QuantityOptions& o, double seconds, const char* label) {
   BnbOptions b;
+  b.progress = o.progress;
+  b.progress_label = label;
   b.rel_tol = o.tol;
   b.abs_tol = 0.0;
   b.max_boxes = o.max_boxes;
@@ -277,7 +279,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     if (inner > 0.0 && inner < outer) {
       const Region early = Region::Annulus(n, inner * (1.0 + 1e-12), outer);
       const double end = Now() + 0.2 * o.budget_seconds;
-      std::mt19937_64 gen(20250315);
+      std::mt19937_64 gen(kEarlySearchSeed);
       std::normal_distribution<double> n01;
       std::uniform_real_distribution<double> u01;
       for (int k = 0; k < 1000 * n && !Q.violation && Now() < end; ++k) {
@@ -298,7 +300,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.Lhat = MakeQuantity("Lhat", RigorousSide::kUpper);
   {
-    const BnbResult r = Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.15)));
+    const BnbResult r =
+        Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.15), "Lhat"));
     Absorb(Q.Lhat, r);
     Q.Lhat.enclosure = r.enclosure;
     Q.Lhat.witness = r.witness;
@@ -318,7 +321,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const double tau = Q.Lhat.enclosure.upper();
     const double phase_end = Now() + deadline_share(0.2);
     const auto shell_above = [&](double R) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
       bo.threshold = tau;
       const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
       Absorb(Q.Sstar, r);
@@ -353,7 +356,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
   Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
   if (Q.Sstar.ok()) {
-    const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi), SearchOptions(o, deadline_share(0.08)));
+    const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi),
+                                 SearchOptions(o, deadline_share(0.08), "Lhatstar"));
     Absorb(Q.Lhatstar, r);
     Q.Lhatstar.enclosure = r.enclosure;
     Q.Lhatstar.witness = r.witness;
@@ -380,7 +384,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       }
       return HullOf(lo, hi);
     };
-    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, deadline_share(0.08)));
+    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, deadline_share(0.08), "LipL"));
     Absorb(Q.LipL, r);
     Q.LipL.enclosure = r.enclosure;
     Q.LipL.witness = r.witness;
@@ -396,7 +400,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     f.enclose = [&p, n](const IVec& b) {
       return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
     };
-    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05)));
+    const BnbResult r =
+        Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05), "Lipf"));
     Absorb(Q.Lipf, r);
     Q.Lipf.enclosure = r.enclosure;
     Q.Lipf.witness = r.witness;
@@ -415,7 +420,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       for (int i = 0; i < v.size(); ++i) q += Square(v[i]);
       return sqrt(q);
     };
-    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05)));
+    const BnbResult r =
+        Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05), "Mtilde"));
     Absorb(Q.Mtilde, r);
     Q.Mtilde.enclosure = r.enclosure;
     Q.Mtilde.witness = r.witness;
@@ -435,7 +441,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
   if (have_Rc && Q.shat.enclosure.lower() > 0.0 && Q.shat.enclosure.lower() < Q.Rc) {
     const BnbResult r = Minimize(Lobj, Region::Annulus(n, Q.shat.enclosure.lower(), Q.Rc),
-                                 SearchOptions(o, deadline_share(0.08)));
+                                 SearchOptions(o, deadline_share(0.08), "lhat"));
     Absorb(Q.lhat, r);
     Q.lhat.enclosure = r.enclosure;
     Q.lhat.witness = r.witness;
@@ -450,7 +456,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
     const double phase_end = Now() + deadline_share(0.1);
     const auto ball_below = [&](double rho) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "sstar");
       bo.threshold = tau;
       const BnbResult r = Maximize(Lobj, Region::Ball(n, rho), bo);
       Absorb(Q.sstar, r);
@@ -483,7 +489,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const Region annulus = Region::Annulus(n, inner, Q.Rc);
     const double phase_end = Now() + deadline_share(0.25);
     // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
-    std::mt19937_64 gen(20250314);
+    std::mt19937_64 gen(kWbarSamplingSeed);
     std::normal_distribution<double> n01;
     std::uniform_real_distribution<double> u01;
     const int samples = 400 * n;
@@ -500,7 +506,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     if (!Q.violation) {
       Objective f;
       f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()));
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "wbar");
       bo.stop_at_point = -std::numeric_limits<double>::min();
       const BnbResult r = Minimize(f, annulus, bo);
       Absorb(Q.wbar, r);

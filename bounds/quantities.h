@@ -77,7 +77,14 @@ struct QuantityOptions {
   double budget_seconds = 10.0;  ///< total wall-clock budget, split over the phases
   long max_boxes = 4000000;      ///< per search
   bool parallel = true;
+  /// Optional progress reporter (not owned): each search is a phase named after its quantity.
+  Progress* progress = nullptr;
 };
+
+/// Fixed seeds of the counterexample candidates (double sampling; never evidence): the early
+/// search on shat/2 <= |x| <= S and the sampling pass of the wbar phase. Reported in provenance.
+inline constexpr unsigned long long kEarlySearchSeed = 20250315;
+inline constexpr unsigned long long kWbarSamplingSeed = 20250314;
 
 /// All quantities of theory.md 2.2 plus the search facts.
 struct Quantities {

@@ -5,10 +5,12 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "bounds/certify.h"
 #include "bounds/errors.h"
 #include "bounds/float_io.h"
+#include "bounds/progress.h"
 #include "clf/registry.h"
 #include "cli/command.h"
 #include "reports/certification_json.h"
@@ -142,13 +144,21 @@ int RunCheck(const CheckOptions& o) {
   const double s_eff = co.s ? co.s->upper() : def.s;
   if (!(s_eff < S_eff)) throw bounds::UsageError("s must be smaller than S");
   reports::Provenance pv;
-  pv.command_line = o.command_line;
+  pv.command_line = FullCommandLine().empty() ? o.command_line : FullCommandLine();
   pv.budget_seconds = o.budget_seconds;
+  pv.tolerances["rel_tol"] = o.tol;
+  pv.budgets["max_boxes_per_search"] = bounds::QuantityOptions{}.max_boxes;
+  pv.budgets["threads"] = o.serial ? 1 : std::max(1u, std::thread::hardware_concurrency());
+  // Progress on stderr: only on a terminal and without --quiet (bounds/progress.h).
+  bounds::Progress progress({.quiet = o.quiet});
+  co.progress = &progress;
   nlohmann::json doc;
   bounds::Verdict verdict;
   if (o.find_S) {
     pv.find_S_budget_seconds = o.find_S_budget_seconds;
     const bounds::FindSResult fs = bounds::FindS(*p, co, o.find_S_budget_seconds);
+    progress.Finish();
+    pv.phases.emplace_back("find-S", fs.seconds);
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     doc = reports::FindSJson(fs, pv);
     if (!o.quiet) {
@@ -169,6 +179,7 @@ int RunCheck(const CheckOptions& o) {
                        : (fs.best_attempt ? fs.best_attempt->certificate.verdict : bounds::Verdict::kInconclusive);
   } else {
     const bounds::CertifyResult r = bounds::Certify(*p, co);
+    progress.Finish();
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     doc = reports::CertificationJson(r, pv);
     if (!o.quiet) PrintResult(std::cout, r);
@@ -199,7 +210,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)");
   root.add_option("--json", o->json_path, "write the result document (JSON) to FILE");
   root.add_option("--report", o->report_path, "write an HTML report (and a Markdown summary) to FILE.html");
-  root.add_flag("--quiet,-q", o->quiet, "print only the verdict");
+  root.add_flag("--quiet,-q", o->quiet, "print only the verdict, no progress on stderr");
   root.add_flag("--find-S", o->find_S, "search the largest certified S (bisection on certified verdicts)");
   root.add_flag("--serial", o->serial, "use one core");
   d.OnRoot([o, &root] {

@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace fbv::cli {
 
@@ -50,6 +51,10 @@ class Dispatch {
 };
 
 using Setup = std::function<void(CLI::App& root, Dispatch& dispatch)>;
+
+/// The full command line of this process (argv, shell-quoted), for provenance; set by main.
+const std::string& FullCommandLine();
+void SetFullCommandLine(std::string line);
 
 /// Adds a command; call from a static initialiser. Returns true.
 bool Register(Setup setup);

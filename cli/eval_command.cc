@@ -26,6 +26,7 @@ struct EvalOptions {
   std::string x;
   std::string box;
   std::string json;
+  bool quiet = false;
   CLI::App* sub = nullptr;
 };
 
@@ -129,9 +130,10 @@ bounds::IVec ParseBox(const std::string& text, const bounds::Problem& p) {
   return box;
 }
 
-void Emit(const std::string& json, const std::string& summary, const std::string& path) {
+void Emit(const std::string& json, const std::string& summary, const std::string& path,
+          bool quiet) {
   if (path.empty()) {
-    std::cout << summary;
+    if (!quiet) std::cout << summary;
   } else if (path == "-") {
     std::cout << json;
   } else {
@@ -175,7 +177,7 @@ int RunEval(const EvalOptions& o) {
         << (degenerate ? "  (degenerate: G is constant in lambda; representatives shown)" : "") << "\n  w(x) = "
         << Num(d.w) << " (decay rate -min_u D_f L, " << (d.exact ? "exact over U" : "candidate inputs only")
         << ")\n  minimising u = " << NumList(us) << "\n";
-    Emit(js.str(), txt.str(), o.json);
+    Emit(js.str(), txt.str(), o.json, o.quiet);
     return std::isfinite(d.clf.value) ? kExitCertified : kExitInconclusive;
   }
   const bounds::IVec box = ParseBox(o.box, *p);
@@ -187,7 +189,7 @@ int RunEval(const EvalOptions& o) {
      << "},\n  \"rigorous\": " << (ok ? "true" : "false") << "\n}\n";
   txt << "problem " << p->name() << ", rigorous enclosure of L over the box\n  L in [" << Num(L.lower()) << ", "
       << Num(L.upper()) << "]" << (ok ? "" : "  (not finite: no enclosure)") << "\n";
-  Emit(js.str(), txt.str(), o.json);
+  Emit(js.str(), txt.str(), o.json, o.quiet);
   return ok ? kExitCertified : kExitInconclusive;
 }
 
@@ -201,6 +203,9 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   sub->add_option("--x", opts->x, "state \"x1,...,xn\" (double evaluation)");
   sub->add_option("--box", opts->box, "box \"lo1:hi1,...,lon:hin\" (decimal ends enclosed outward)");
   sub->add_option("--json", opts->json, "write JSON to FILE ('-' for stdout); default: a readable summary");
+  sub->add_flag("-q,--quiet", opts->quiet,
+                "no summary on stdout (the exit code says whether L is finite); eval is quick and "
+                "shows no progress");
   d.OnSubcommand(sub, [opts] { return RunEval(*opts); });
 });
 

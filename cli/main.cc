@@ -6,6 +6,7 @@
 #include "bounds/interval.h"
 #include "bounds/version.h"
 #include "cli/command.h"
+#include "reports/provenance.h"
 
 namespace fbv::cli {
 
@@ -14,7 +15,14 @@ std::vector<Setup>& Setups() {
   static std::vector<Setup> setups;
   return setups;
 }
+std::string& CommandLineStorage() {
+  static std::string line;
+  return line;
+}
 }  // namespace
+
+const std::string& FullCommandLine() { return CommandLineStorage(); }
+void SetFullCommandLine(std::string line) { CommandLineStorage() = std::move(line); }
 
 bool Register(Setup setup) {
   Setups().push_back(std::move(setup));
@@ -40,6 +48,7 @@ int main(int argc, char** argv) {
                "bounds-check"};
   app.set_version_flag("--version", cli::VersionText());
   app.require_subcommand(0, 1);
+  cli::SetFullCommandLine(reports::QuoteCommandLine(argc, argv));
   cli::Dispatch dispatch;
   for (const auto& setup : cli::RegisteredSetups()) setup(app, dispatch);
   try {

@@ -8,9 +8,9 @@
 #include <sstream>
 #include <string>
 #include <thread>
-#include <unistd.h>
 
 #include "bounds/errors.h"
+#include "bounds/progress.h"
 #include "cli/command.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
@@ -51,13 +51,16 @@ void PrintTables(std::ostream& out, const verify::ReproduceResult& r) {
 
 int RunReproduce(ReproduceCliOptions o) {
   if (o.repro.threads <= 0) o.repro.threads = std::max(1u, std::thread::hardware_concurrency());
-  const bool tty = isatty(STDERR_FILENO);
-  const auto progress = [&](int done, int total) {
-    if (!o.quiet && tty) std::cerr << "\rreproduce: cell " << done << "/" << total << std::flush;
-  };
-  const verify::ReproduceResult result = verify::Reproduce(o.repro, progress);
-  if (!o.quiet && tty) std::cerr << "\n";
-  const nlohmann::json doc = reports::ReproduceToJson(o.repro, result);
+  // Progress on stderr (runs done of cells x runs, cells done, ETA): terminal only, not --quiet.
+  bounds::Progress progress({.quiet = o.quiet});
+  o.repro.progress = &progress;
+  const verify::ReproduceResult result = verify::Reproduce(o.repro);
+  progress.Finish();
+  o.repro.progress = nullptr;
+  reports::Provenance pv;
+  pv.command_line = FullCommandLine();
+  pv.wall_seconds = result.wall_seconds;
+  const nlohmann::json doc = reports::ReproduceToJson(o.repro, result, pv);
   if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
   if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
   if (!o.quiet) PrintTables(o.json_path == "-" ? std::cerr : std::cout, result);

@@ -1,11 +1,14 @@
 // `bounds-check simulate --method M --problem P --delta D --ebar E --qbar Q --runs N --T T
 //  --seed K [--json FILE] [--report FILE.html]`: sample-and-hold closed-loop simulation under
 // measurement error and disturbance (theory.md 6.3); prints M, D and the time per run.
+#include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "bounds/errors.h"
+#include "bounds/progress.h"
 #include "cli/command.h"
 #include "clf/registry.h"
 #include "reports/report.h"
@@ -49,8 +52,19 @@ int RunSimulate(const SimulateCliOptions& o) {
   so.ebar = o.ebar, so.qbar = o.qbar, so.T = o.T, so.runs = o.runs, so.seed = o.seed;
   so.S = o.S > 0 ? o.S : problem->defaults().S;
   so.threads = o.threads;
+  bounds::Progress progress({.quiet = o.quiet});
+  progress.SetPhase("simulate", static_cast<std::uint64_t>(std::max(0, so.runs)), "runs");
+  so.progress = &progress;
+  const auto t0 = std::chrono::steady_clock::now();
   const verify::SimulationResult result = verify::Simulate(*problem, so);
-  const nlohmann::json doc = reports::SimulateToJson(problem->name(), so, result);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.Finish();
+  reports::Provenance pv;
+  pv.command_line = FullCommandLine();
+  pv.phases.emplace_back("simulate", seconds);
+  pv.wall_seconds = seconds;
+  so.progress = nullptr;
+  const nlohmann::json doc = reports::SimulateToJson(problem->name(), so, result, pv);
   if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
   if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
   if (o.json_path != "-" && !o.quiet) {
@@ -83,7 +97,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
-  sub->add_flag("-q,--quiet", o->quiet, "no summary on stdout");
+  sub->add_flag("-q,--quiet", o->quiet, "no summary on stdout, no progress on stderr");
   dispatch.OnSubcommand(sub, [o] { return RunSimulate(*o); });
 });
 

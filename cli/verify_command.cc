@@ -1,12 +1,16 @@
 // `bounds-check verify --method M --problem P --samples N [--json FILE] [--report FILE.html]`:
 // the decay inequalities of theory.md section 4 on sampled states, as printed in the seed
-// ("paper") and as provable. Sampling certifies nothing; the exit code is 0 unless the input is bad.
+// ("paper") and as provable. Sampling certifies nothing, but a violated provable row whose
+// hypotheses hold contradicts a lemma: exit 1 then, 0 otherwise (64/65 for bad input). The last
+// line on stdout is a one-line summary.
+#include <chrono>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "bounds/errors.h"
+#include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "cli/command.h"
 #include "clf/registry.h"
@@ -33,7 +37,8 @@ struct VerifyCliOptions {
 
 /// Constants from the certified branch and bound (bounds/quantities.h); nullopt if any is not ok.
 std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& p, double S, double s,
-                                                         double rho_m, double ebar, double budget) {
+                                                         double rho_m, double ebar, double budget,
+                                                         bounds::Progress* progress) {
   bounds::QuantityOptions qo;
   qo.S = bounds::Interval(S);
   qo.s = bounds::Interval(s);
@@ -41,6 +46,7 @@ std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& 
   qo.qhat = bounds::Interval(s / 8);
   qo.margin = rho_m;
   qo.budget_seconds = budget;
+  qo.progress = progress;
   const bounds::Quantities q = bounds::ComputeQuantities(p, qo);
   for (const bounds::Quantity* x : q.All())
     if (!x->ok()) return std::nullopt;
@@ -58,7 +64,37 @@ std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& 
   return c;
 }
 
+/// "verify obc on endi: no violation in the 7 provable rows with hypotheses met (...)".
+std::string SummaryLine(const std::string& method, const std::string& problem,
+                        const verify::LemmaCheckReport& report, int exit_code) {
+  int provable_met = 0, provable_met_violated = 0, provable_unmet_violated = 0, paper_violated = 0;
+  for (const verify::CheckResult& c : report.checks) {
+    if (c.version == "paper") {
+      paper_violated += c.violations > 0;
+    } else if (c.hypotheses_met) {
+      ++provable_met;
+      provable_met_violated += c.violations > 0;
+    } else {
+      provable_unmet_violated += c.violations > 0;
+    }
+  }
+  std::string line = "verify " + method + " on " + problem + ": ";
+  line += exit_code == 0 ? "NO VIOLATION in the " + std::to_string(provable_met) +
+                               " provable rows with hypotheses met"
+                         : "VIOLATED: " + std::to_string(provable_met_violated) + " of the " +
+                               std::to_string(provable_met) +
+                               " provable rows with hypotheses met have violations";
+  line += " (paper rows violated: " + std::to_string(paper_violated) +
+          ", provable rows with unmet hypotheses violated: " + std::to_string(provable_unmet_violated) +
+          "; sampled, not certified); exit " + std::to_string(exit_code);
+  return line;
+}
+
 int RunVerify(const VerifyCliOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   const auto problem = clf::MakeProblem(o.problem);
   const bounds::ProblemDefaults d = problem->defaults();
   verify::LemmaCheckOptions lo;
@@ -75,6 +111,8 @@ int RunVerify(const VerifyCliOptions& o) {
   const double S = o.S > 0 ? o.S : d.S, s = o.s > 0 ? o.s : d.s;
 
   // The constants: the enlarged ball needs Mtilde and LipL, so iterate the margin twice.
+  const auto t_constants = std::chrono::steady_clock::now();
+  bounds::Progress progress({.quiet = o.quiet});
   std::optional<verify::LemmaConstants> k;
   const auto margin = [&](const verify::LemmaConstants& c) {
     return verify::EnlargementMargin(lo.controller.delta, c.Mtilde, o.ebar, o.qbar, lo.controller.r,
@@ -96,8 +134,10 @@ int RunVerify(const VerifyCliOptions& o) {
   }
   if (!k && (o.constants == "certified" || o.constants == "auto")) {
     try {
-      k = CertifiedConstants(*problem, S, s, margin(est), o.ebar, o.budget_seconds);
+      k = CertifiedConstants(*problem, S, s, margin(est), o.ebar, o.budget_seconds, &progress);
+      progress.Finish();
     } catch (const std::exception& e) {
+      progress.Finish();
       if (o.constants == "certified") throw;
       if (!o.quiet) std::cerr << "bounds-check verify: certified constants failed (" << e.what() << ")\n";
     }
@@ -107,9 +147,20 @@ int RunVerify(const VerifyCliOptions& o) {
       std::cerr << "bounds-check verify: certified constants unavailable; using sampled estimates\n";
   }
   if (!k) k = est;
+  const double constants_seconds = since(t_constants);
 
   const verify::LemmaCheckReport report = verify::RunLemmaChecks(*problem, *k, lo);
-  const nlohmann::json doc = reports::VerifyToJson(problem->name(), lo, report);
+  reports::Provenance pv;
+  pv.command_line = FullCommandLine();
+  pv.seeds["samples"] = o.seed;
+  if (!k->certified) pv.seeds["sampled_constants"] = o.seed;
+  pv.budgets["constants_budget_seconds"] = o.budget_seconds;
+  pv.budgets["samples"] = o.samples;
+  pv.phases.emplace_back("constants (" + o.constants + ")", constants_seconds);
+  pv.phases.emplace_back("lemma checks", report.seconds);
+  pv.wall_seconds = since(t_start);
+  const nlohmann::json doc = reports::VerifyToJson(problem->name(), lo, report, pv);
+  const int exit_code = reports::VerifyExitCode(report);
   if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
   if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
   if (!o.quiet) {
@@ -123,12 +174,17 @@ int RunVerify(const VerifyCliOptions& o) {
           << c.violations << "  min slack " << std::setw(13) << c.min_slack
           << (c.hypotheses_met ? "" : "  [hypotheses unmet]") << "\n";
   }
-  return kExitCertified;  // no verdict: sampling certifies nothing
+  (o.json_path == "-" ? std::cerr : std::cout)
+      << SummaryLine(verify::MethodName(lo.method), problem->name(), report, exit_code) << "\n";
+  return exit_code;
 }
 
 const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   auto o = std::make_shared<VerifyCliOptions>();
-  auto* sub = root.add_subcommand("verify", "Check the decay lemmas (theory.md 4) on sampled states");
+  auto* sub = root.add_subcommand(
+      "verify", "Check the decay lemmas (theory.md 4) on sampled states. Exit 0: no provable row "
+                "whose hypotheses hold has a violation; 1: one has (paper rows and rows with unmet "
+                "hypotheses never change the exit code)");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
   sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)");
@@ -148,7 +204,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
-  sub->add_flag("-q,--quiet", o->quiet, "no table");
+  sub->add_flag("-q,--quiet", o->quiet, "no table and no progress; only the summary line");
   dispatch.OnSubcommand(sub, [o] { return RunVerify(*o); });
 });
 

@@ -132,16 +132,15 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
                      {"r", IntervalJson(r.r)},         {"alpha", IntervalJson(r.alpha)},
                      {"Rc", Number(r.quantities.Rc)},  {"shell", Number(r.quantities.shell)},
                      {"ebar", IntervalJson(r.ebar)},   {"qbar", IntervalJson(r.qbar)}};
-  json phases = json::object();
-  for (const auto& [name, sec] : r.phase_seconds) phases[name] = sec;
-  j["provenance"] = {{"version", bounds::Version()},
-                     {"git_commit", bounds::GitCommit()},
-                     {"command_line", pv.command_line},
-                     {"budgets", {{"budget_seconds", pv.budget_seconds},
-                                  {"find_S_budget_seconds", pv.find_S_budget_seconds}}},
-                     {"wall_seconds", pv.wall_seconds > 0 ? pv.wall_seconds : r.seconds},
-                     {"certify_seconds", r.seconds},
-                     {"phases", phases}};
+  Provenance full = pv;
+  for (const auto& phase : r.phase_seconds) full.phases.push_back(phase);
+  if (!(full.wall_seconds > 0)) full.wall_seconds = r.seconds;
+  full.tolerances["abs_tol"] = 0.0;
+  full.tolerances["min_box_width"] = bounds::BnbOptions{}.min_width;
+  full.seeds["early_counterexample_search"] = bounds::kEarlySearchSeed;
+  full.seeds["wbar_candidate_sampling"] = bounds::kWbarSamplingSeed;
+  j["provenance"] = ProvenanceJson(full);
+  j["provenance"]["certify_seconds"] = r.seconds;
   json problems = json::array();
   for (const std::string& s : r.quantities.problems) problems.push_back(s);
   j["problems"] = problems;

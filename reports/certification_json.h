@@ -9,27 +9,23 @@
 ///   counterexample.{x, norm, min_dini, L} (REFUTED only),
 ///   bounds.<obc|dia|infc>.{paper, provable}.<key>.{lo, hi}, bounds.<method>.rows, .status,
 ///   certified.{ebar, qbar, delta} (CERTIFIED only), findings, errata, problem, parameters,
-///   provenance.{version, git_commit, command_line, budgets, wall_seconds, phases}, find_S.
+///   provenance (reports/provenance.h: tool_version, git_commit, command_line, seeds, tolerances,
+///   budgets, machine, phases, wall_seconds; plus certify_seconds), find_S.
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "bounds/certify.h"
+#include "reports/provenance.h"
 
 namespace fbv::reports {
-
-/// Facts about the run that are not part of the mathematics.
-struct Provenance {
-  std::string command_line;
-  double budget_seconds = 0.0;
-  double find_S_budget_seconds = 0.0;
-  double wall_seconds = 0.0;
-};
 
 /// {lo, hi} of an interval (null ends when not finite).
 nlohmann::json IntervalJson(const bounds::Interval& x);
 
-/// The document for one certification.
+/// The document for one certification. The provenance gets the result's phase times (after
+/// those in `provenance.phases`), its tolerances and seeds, and wall_seconds = result.seconds when
+/// provenance.wall_seconds is 0.
 nlohmann::json CertificationJson(const bounds::CertifyResult& result, const Provenance& provenance);
 
 /// The document for --find-S: the certification at S_max (or the best attempt) plus "find_S".

@@ -32,8 +32,14 @@ json ControllerJson(const verify::ControllerParams& c) {
 
 }  // namespace
 
+int VerifyExitCode(const verify::LemmaCheckReport& report) {
+  for (const verify::CheckResult& c : report.checks)
+    if (c.version != "paper" && c.hypotheses_met && c.violations > 0) return 1;
+  return 0;
+}
+
 json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& o,
-                  const verify::LemmaCheckReport& report) {
+                  const verify::LemmaCheckReport& report, const Provenance& pv) {
   const verify::LemmaConstants& k = report.constants;
   json doc = {{"command", "verify"}, {"schema_version", 1}, {"problem", problem},
               {"method", verify::MethodName(o.method)}};
@@ -66,11 +72,21 @@ json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& o
                     {"provable_rows_violated_with_hypotheses_unmet", provable_violated},
                     {"seconds", report.seconds},
                     {"note", "sampling finds candidates only; nothing here is certified"}};
+  const int exit_code = VerifyExitCode(report);
+  doc["summary"]["outcome"] = exit_code == 0 ? "no-violation" : "violated";
+  doc["summary"]["exit_code"] = exit_code;
+  Provenance full = pv;
+  if (!full.seeds.contains("samples")) full.seeds["samples"] = o.seed;
+  full.tolerances["violation_tol"] = o.tol;
+  full.budgets["samples"] = o.samples;
+  if (full.phases.empty()) full.phases.emplace_back("lemma checks", report.seconds);
+  if (!(full.wall_seconds > 0)) full.wall_seconds = report.seconds;
+  doc["provenance"] = ProvenanceJson(full);
   return doc;
 }
 
 json SimulateToJson(const std::string& problem, const verify::SimulationOptions& o,
-                    const verify::SimulationResult& r) {
+                    const verify::SimulationResult& r, const Provenance& pv) {
   json doc = {{"command", "simulate"}, {"schema_version", 1}, {"problem", problem},
               {"method", verify::MethodName(o.method)}};
   json params = ControllerJson(o.controller);
@@ -88,10 +104,19 @@ json SimulateToJson(const std::string& problem, const verify::SimulationOptions&
                     {"x0", VecJson(run.samples.front())}, {"x_final", VecJson(run.samples.back())}});
   doc["runs"] = runs;
   doc["curves"] = {{"t", Series(r.times)}, {"mean_norm", Series(r.mean_norm)}, {"std_norm", Series(r.std_norm)}};
+  Provenance full = pv;
+  if (!full.seeds.contains("initial_states_and_noise")) full.seeds["initial_states_and_noise"] = o.seed;
+  if (r.integrator != "exact") full.tolerances["odeint_abs_rel"] = verify::kOdeintTolerance;
+  full.budgets["runs"] = o.runs, full.budgets["T"] = o.T, full.budgets["threads"] = o.threads;
+  double run_seconds = 0;
+  for (const verify::RunResult& run : r.runs) run_seconds += run.seconds;
+  if (full.phases.empty()) full.phases.emplace_back("simulate (sum over runs)", run_seconds);
+  doc["provenance"] = ProvenanceJson(full);
   return doc;
 }
 
-json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceResult& r) {
+json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceResult& r,
+                     const Provenance& pv) {
   json doc = {{"command", "reproduce"}, {"schema_version", 1}, {"problem", o.problem}};
   doc["parameters"] = {{"T", o.T}, {"runs", o.runs}, {"seed", o.seed}, {"r", o.r}, {"alpha", o.alpha},
                        {"deltas", o.deltas}, {"noise_levels", o.noise_levels},
@@ -126,6 +151,14 @@ json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceR
   doc["claims"] = claims;
   doc["wall_seconds"] = r.wall_seconds;
   doc["threads"] = r.threads;
+  Provenance full = pv;
+  if (!full.seeds.contains("initial_states_and_noise")) full.seeds["initial_states_and_noise"] = o.seed;
+  if (r.integrator != "exact") full.tolerances["odeint_abs_rel"] = verify::kOdeintTolerance;
+  full.budgets["runs_per_cell"] = o.runs, full.budgets["T"] = o.T, full.budgets["threads"] = r.threads;
+  full.budgets["cells"] = r.cells.size();
+  if (full.phases.empty()) full.phases.emplace_back("reproduce", r.wall_seconds);
+  if (!(full.wall_seconds > 0)) full.wall_seconds = r.wall_seconds;
+  doc["provenance"] = ProvenanceJson(full);
   return doc;
 }
 

@@ -2,11 +2,13 @@
 /// @file
 /// JSON documents of the verification commands (schema_version 1): `verify` (lemma checks),
 /// `simulate` and `reproduce`. Non-finite numbers are written as null. Deterministic for a given
-/// result except for the timing fields (seconds_per_run, wall_seconds, seconds).
+/// result except for the timing fields (seconds_per_run, wall_seconds, seconds) and
+/// "provenance" (reports/provenance.h), which every document carries.
 
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "reports/provenance.h"
 #include "verify/lemma_checks.h"
 #include "verify/reproduce.h"
 #include "verify/simulate.h"
@@ -15,21 +17,32 @@ namespace fbv::reports {
 
 /// {"command": "verify", "schema_version": 1, "problem", "method", "parameters", "constants",
 ///  "checks": [{name, version, inequality, samples, violations, skipped, min_slack, witness,
-///  hypotheses_met, hypotheses}], "summary"}.
+///  hypotheses_met, hypotheses}], "summary", "provenance"}. summary.outcome is "violated" and
+/// summary.exit_code 1 when summary.provable_rows_violated_with_hypotheses_met > 0, else
+/// "no-violation" and 0 (VerifyExitCode). There is no "verdict": sampling certifies nothing.
 nlohmann::json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& options,
-                            const verify::LemmaCheckReport& report);
+                            const verify::LemmaCheckReport& report,
+                            const Provenance& provenance = {});
+
+/// Exit status of `bounds-check verify` for a report: 1 when a provable row whose hypotheses
+/// hold has a violation (a sampled state contradicts a lemma that should hold: a bug or a
+/// hypothesis the tool does not check), 0 otherwise. Paper rows and rows with unmet hypotheses
+/// may fail without changing it (they document the seed's errata).
+int VerifyExitCode(const verify::LemmaCheckReport& report);
 
 /// {"command": "simulate", "schema_version": 1, "problem", "method", "parameters", "M", "D",
 ///  "seconds_per_run", "integrator", "runs": [{final_norm, max_norm, seconds, diverged, x0,
-///  x_final}], "curves": {"t", "mean_norm", "std_norm"}}.
+///  x_final}], "curves": {"t", "mean_norm", "std_norm"}, "provenance"}.
 nlohmann::json SimulateToJson(const std::string& problem, const verify::SimulationOptions& options,
-                              const verify::SimulationResult& result);
+                              const verify::SimulationResult& result,
+                              const Provenance& provenance = {});
 
 /// {"command": "reproduce", "schema_version": 1, "cells": [{method, delta, ebar, qbar, M, D,
 ///  paper_M, paper_D, seconds_per_run, curves?}], "table2": [...], "claims": [...],
-///  "wall_seconds", "threads"}.
+///  "wall_seconds", "threads", "provenance"}.
 nlohmann::json ReproduceToJson(const verify::ReproduceOptions& options,
-                               const verify::ReproduceResult& result);
+                               const verify::ReproduceResult& result,
+                               const Provenance& provenance = {});
 
 /// Writes `doc` (indented by 2) to `path`, or to stdout when path is "-". Throws
 /// bounds::UsageError when the file cannot be opened.

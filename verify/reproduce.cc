@@ -173,6 +173,12 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
   result.threads = std::max(1, options.threads);
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
+  const std::string cells_total = std::to_string(jobs.size());
+  if (options.progress) {
+    const auto runs = static_cast<std::uint64_t>(std::max(0, options.runs));
+    options.progress->SetPhase("reproduce", jobs.size() * runs, "runs");
+    options.progress->SetDetail("cells 0/" + cells_total);
+  }
   const auto worker = [&] {
     for (int j = next++; j < static_cast<int>(jobs.size()); j = next++) {
       const Job& job = jobs[j];
@@ -188,6 +194,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       so.runs = options.runs;
       so.seed = options.seed;
       so.threads = 1;
+      so.progress = options.progress;
       const SimulationResult sim = Simulate(*problem, so);
       ReproduceCell& cell = result.cells[j];
       cell.method = job.method, cell.delta = job.delta, cell.ebar = job.ebar, cell.qbar = job.qbar;
@@ -198,6 +205,8 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       if (options.keep_curves) cell.times = sim.times, cell.mean_norm = sim.mean_norm, cell.std_norm = sim.std_norm;
       if (j == 0) result.integrator = sim.integrator;
       const int d = ++done;
+      if (options.progress)
+        options.progress->SetDetail("cells " + std::to_string(d) + "/" + cells_total);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         progress(d, static_cast<int>(jobs.size()));

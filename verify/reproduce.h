@@ -26,6 +26,9 @@ struct ReproduceOptions {
   double alpha = 0.1;
   int threads = 2;
   bool keep_curves = true;
+  /// Optional progress reporter (not owned): phase "reproduce" counted in runs (cells x runs),
+  /// with the detail "cells k/96" (for the seed's grid).
+  bounds::Progress* progress = nullptr;
 };
 
 /// One cell of Tables 3/4.

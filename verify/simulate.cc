@@ -103,8 +103,8 @@ Vec FlowOneStep(const bounds::Problem& problem, const Vec& x, const Vec& u, cons
     dy.assign(f.data(), f.data() + n);
   };
   odeint::integrate_adaptive(
-      odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_dopri5<State>()), rhs, s, 0.0,
-      delta, delta / 10);
+      odeint::make_controlled(kOdeintTolerance, kOdeintTolerance, odeint::runge_kutta_dopri5<State>()),
+      rhs, s, 0.0, delta, delta / 10);
   return Eigen::Map<const Vec>(s.data(), n);
 }
 
@@ -134,8 +134,10 @@ SimulationResult Simulate(const bounds::Problem& problem, const SimulationOption
                           : std::max(1, std::min(opt.threads, opt.runs));
   std::atomic<int> next{0};
   const auto worker = [&] {
-    for (int i = next++; i < opt.runs; i = next++)
+    for (int i = next++; i < opt.runs; i = next++) {
       result.runs[i] = SimulateOne(problem, opt, i, x0[i], exact);
+      if (opt.progress) opt.progress->Advance();
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);

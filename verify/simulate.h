@@ -16,9 +16,13 @@
 #include <vector>
 
 #include "bounds/problem.h"
+#include "bounds/progress.h"
 #include "verify/controllers.h"
 
 namespace fbv::verify {
+
+/// Absolute and relative tolerance of the odeint (dopri5) flow between samples.
+inline constexpr double kOdeintTolerance = 1e-10;
 
 /// How the flow between samples is computed.
 enum class Integrator { kAuto, kExact, kOdeint };
@@ -37,6 +41,9 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kAuto;
   int threads = 1;               ///< parallel runs (forced to 1 for the Ipopt path)
   std::vector<Vec> initial_states;  ///< when non-empty, used instead of generated ones
+  /// Optional progress reporter (not owned): Advance() after each run, from the run's thread.
+  /// The caller sets the phase (SetPhase("simulate", runs, "runs")).
+  bounds::Progress* progress = nullptr;
 };
 
 /// One trajectory.

@@ -2,11 +2,15 @@
 #include "bounds/progress.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "bounds/branch_and_bound.h"
 
 namespace fbv::bounds {
 namespace {
@@ -100,6 +104,112 @@ TEST(ProgressTest, CountsEveryAdvanceFromManyThreads) {
   EXPECT_EQ(s.done, 20000u);
   EXPECT_EQ(s.total, 20000u);
   EXPECT_NE(out.find("[branch-and-bound]"), std::string::npos);
+}
+
+TEST(ProgressTest, ContextPrefixAndDetailSuffix) {
+  ProgressSnapshot s;
+  s.context = "find-S step 3/10, S = 0.75, last CERTIFIED";
+  s.phase = "wbar";
+  s.unit = "boxes";
+  s.done = 100;
+  s.total = 400;
+  s.elapsed_seconds = 2.0;
+  s.detail = "cells 12/48";
+  EXPECT_EQ(FormatProgressLine(s),
+            "[find-S step 3/10, S = 0.75, last CERTIFIED | wbar] 100/400 boxes (25.0%)  "
+            "elapsed 2s  ETA 6s  cells 12/48");
+}
+
+TEST(ProgressTest, TimeBudgetCapsTheEta) {
+  ProgressSnapshot s;
+  s.phase = "Lhat";
+  s.unit = "boxes";
+  s.done = 1000;
+  s.total = 4000000;  // the box budget is far away ...
+  s.elapsed_seconds = 2.0;
+  s.time_budget_seconds = 5.0;  // ... the time budget ends in 3 s
+  EXPECT_EQ(FormatProgressLine(s), "[Lhat] 1000/4000000 boxes (0.0%)  elapsed 2s  ETA 3s");
+  s.total = 0;  // unknown total: the budget alone gives the ETA
+  EXPECT_EQ(FormatProgressLine(s), "[Lhat] 1000 boxes  elapsed 2s  ETA 3s");
+  s.total = 1500;  // the count estimate (1 s) is sooner than the budget
+  EXPECT_EQ(FormatProgressLine(s).substr(FormatProgressLine(s).find("ETA")), "ETA 1s");
+  s.elapsed_seconds = 9.0;  // past the budget
+  s.total = 0;
+  EXPECT_NE(FormatProgressLine(s).find("ETA 0ms"), std::string::npos);
+}
+
+TEST(ProgressTest, PhaseChangesAreRateLimitedAfterTheFirstLine) {
+  std::vector<std::string> lines;
+  Progress p({.min_interval_seconds = 3600.0, .force = true,
+              .sink = [&](std::string_view t) { lines.emplace_back(t); }});
+  p.SetContext("find-S step 1/10");  // no phase yet: nothing to print
+  EXPECT_TRUE(lines.empty());
+  for (int i = 0; i < 500; ++i) p.SetPhase("Sstar", 100, "boxes");  // hundreds of short searches
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].rfind("\r[find-S step 1/10 | Sstar] 0/100 boxes", 0), 0u) << lines[0];
+}
+
+TEST(ProgressTest, CutsLinesToTheWidth) {
+  std::vector<std::string> lines;
+  Progress p({.force = true, .sink = [&](std::string_view t) { lines.emplace_back(t); },
+              .max_width = 20});
+  p.SetPhase("branch-and-bound", 1000, "boxes");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "\r[branch-and-bound] 0");
+}
+
+TEST(ProgressTest, BranchAndBoundReportsBoxesOfTheBudgetAndTheGap) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  std::vector<std::string> lines;
+  std::mutex mutex;
+  Progress p({.min_interval_seconds = 0.0, .force = true, .sink = [&](std::string_view t) {
+                std::lock_guard lock(mutex);
+                lines.emplace_back(t);
+              }});
+  // sup of -(x^2 + y^2) + x over the unit box: many rounds before the gap closes.
+  Objective f;
+  f.enclose = [](const IVec& b) { return -(Square(b[0]) + Square(b[1])) + b[0]; };
+  BnbOptions o;
+  o.rel_tol = 1e-9;
+  o.abs_tol = 1e-12;
+  o.max_boxes = 5000;
+  o.max_seconds = 30.0;
+  o.progress = &p;
+  o.progress_label = "Lhat";
+  IVec box(2);
+  box[0] = Interval(-1.0, 1.0);
+  box[1] = Interval(-1.0, 1.0);
+  const BnbResult r = Maximize(f, Region::Box(box), o);
+  const ProgressSnapshot s = p.Snapshot();
+  EXPECT_EQ(s.phase, "Lhat");
+  EXPECT_EQ(s.unit, "boxes");
+  EXPECT_EQ(s.total, 5000u);
+  EXPECT_GT(s.done, 0u);
+  EXPECT_LE(s.done, static_cast<std::uint64_t>(r.boxes_processed));
+  ASSERT_TRUE(s.gap.has_value());
+  EXPECT_GE(*s.gap, 0.0);
+  EXPECT_EQ(s.time_budget_seconds, 30.0);
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines.front().rfind("\r[Lhat] 0/5000 boxes (0.0%)", 0), 0u) << lines.front();
+  EXPECT_NE(lines.back().find("gap "), std::string::npos) << lines.back();
+  EXPECT_NE(lines.back().find("ETA "), std::string::npos) << lines.back();
+}
+
+TEST(ProgressTest, BranchAndBoundWithoutProgressIsUnchanged) {
+  Objective f;
+  f.enclose = [](const IVec& b) { return -(Square(b[0]) + Square(b[1])) + b[0]; };
+  BnbOptions o;
+  o.max_boxes = 3000;
+  IVec box(2);
+  box[0] = Interval(-1.0, 1.0);
+  box[1] = Interval(-1.0, 1.0);
+  const BnbResult a = Maximize(f, Region::Box(box), o);
+  Progress quiet({.quiet = true});
+  o.progress = &quiet;
+  const BnbResult b = Maximize(f, Region::Box(box), o);
+  EXPECT_EQ(a.boxes_processed, b.boxes_processed);
+  EXPECT_EQ(a.enclosure.lower(), b.enclosure.lower());
+  EXPECT_EQ(a.enclosure.upper(), b.enclosure.upper());
 }
 
 }  // namespace

@@ -130,11 +130,44 @@ TEST(ResultSchemaTest, RejectsDocumentsMissingRequiredKeys) {
   doc["cells"][3].erase("M");
   EXPECT_EQ(Join(Errors(doc)), "/cells/3: missing required key \"M\"\n");
 
+  doc = test::LoadFixture("verify_e2_real.json");
+  doc.erase("provenance");
+  EXPECT_EQ(Join(Errors(doc)), ": missing required key \"provenance\"\n");
+
+  doc = test::LoadFixture("simulate_endi_real.json");
+  doc["provenance"].erase("git_commit");
+  doc["provenance"]["machine"]["cores"] = "two";
+  EXPECT_EQ(Join(Errors(doc)), "/provenance: missing required key \"git_commit\"\n"
+                               "/provenance/machine/cores: expected type \"integer\", got string\n");
+
+  doc = test::LoadFixture("verify_e2_real.json");
+  doc["summary"]["outcome"] = "fine";
+  EXPECT_EQ(Errors(doc).size(), 1u);
+
   EXPECT_EQ(Errors(json{{"command", "plot"}, {"schema_version", 1}}).size(), 1u);
   EXPECT_EQ(Errors(json{{"command", "certify"}, {"schema_version", 1}, {"verdict", "MAYBE"},
                         {"reason", ""}, {"problem", {{"name", "x"}}}, {"quantities", json::object()}})
                 .size(),
             1u);
+}
+
+TEST(ResultSchemaTest, TheCommandsWriteTheFullProvenanceBlock) {
+  // Written by `verify` and `simulate` (see test::FixtureNames); the schema lists every key.
+  const json& props = Schema()["$defs"]["provenance"]["properties"];
+  for (const char* name : {"verify_e2_real.json", "simulate_endi_real.json"}) {
+    const json p = test::LoadFixture(name)["provenance"];
+    for (const char* k : {"tool_version", "git_commit", "command_line", "seeds", "tolerances",
+                          "budgets", "machine", "phases", "wall_seconds"}) {
+      EXPECT_TRUE(p.contains(k)) << name << ": " << k;
+      EXPECT_TRUE(props.contains(k)) << k;
+    }
+    for (const char* k : {"hostname", "cores", "cpu_model", "os"}) {
+      EXPECT_TRUE(p["machine"].contains(k)) << name << ": machine." << k;
+      EXPECT_TRUE(props["machine"]["properties"].contains(k)) << k;
+    }
+    EXPECT_FALSE(p["seeds"].empty()) << name;
+    EXPECT_FALSE(p["phases"].empty()) << name;
+  }
 }
 
 }  // namespace
