@@ -4,6 +4,7 @@
 
 #include "bounds/branch_and_bound.h"
 #include "bounds/certify.h"
+#include "bounds/progress.h"
 #include "clf/registry.h"
 
 namespace {
@@ -42,6 +43,8 @@ void BM_FindSEndi(benchmark::State& state) {
 BENCHMARK(BM_FindSEndi)->Unit(benchmark::kSecond)->Iterations(1);
 
 /// Boxes per second of the branch and bound on sup L over the ball of radius S (ENDI, 5-D).
+/// Arguments: box budget, parallel (0/1), progress (0: none, 1: a reporter that is enabled and
+/// prints at its default rate into a sink that discards, as on a terminal).
 void BM_BoxesPerSecondEndiLhat(benchmark::State& state) {
   auto p = clf::MakeProblem("endi");
   bounds::Objective f;
@@ -53,12 +56,45 @@ void BM_BoxesPerSecondEndiLhat(benchmark::State& state) {
   o.max_seconds = 60.0;
   o.parallel = state.range(1) != 0;
   long boxes = 0;
+  std::size_t printed = 0;
+  bounds::Progress progress({.force = true, .sink = [&](std::string_view t) { printed += t.size(); }});
+  if (state.range(2) != 0) o.progress = &progress;
   for (auto _ : state) {
     const bounds::BnbResult r = bounds::Maximize(f, bounds::Region::Ball(5, p->defaults().S), o);
     boxes += r.boxes_processed;
   }
   state.SetItemsProcessed(boxes);
+  state.counters["progress_bytes"] = static_cast<double>(printed);
 }
-BENCHMARK(BM_BoxesPerSecondEndiLhat)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoxesPerSecondEndiLhat)
+    ->Args({20000, 1, 0})
+    ->Args({20000, 1, 1})
+    ->Args({20000, 0, 0})
+    ->Args({20000, 0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+/// The worst case for the reporter's overhead: a search whose boxes cost almost nothing
+/// (sup of a 2-D quadratic), so the per-round progress update is the largest share.
+void BM_BoxesPerSecondCheapObjective(benchmark::State& state) {
+  bounds::Objective f;
+  f.enclose = [](const bounds::IVec& b) { return -(bounds::Square(b[0]) + bounds::Square(b[1])) + b[0]; };
+  bounds::BnbOptions o;
+  o.max_boxes = 200000;
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.min_width = 0.0;
+  o.max_seconds = 60.0;
+  o.parallel = false;
+  bounds::Progress progress({.force = true, .sink = [](std::string_view) {}});
+  if (state.range(0) != 0) o.progress = &progress;
+  bounds::IVec box(2);
+  box[0] = bounds::Interval(-1.0, 1.0);
+  box[1] = bounds::Interval(-1.0, 1.0);
+  long boxes = 0;
+  for (auto _ : state) boxes += bounds::Maximize(f, bounds::Region::Box(box), o).boxes_processed;
+  state.SetItemsProcessed(boxes);
+}
+BENCHMARK(BM_BoxesPerSecondCheapObjective)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
