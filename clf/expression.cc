@@ -551,19 +551,86 @@ Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs,
   const auto first = static_cast<std::int32_t>(num_inputs_ + p.constants_.size());
   // Early instructions (independent of the late inputs) first; both groups keep node order,
   // which is topological, and an early node never reads a late one.
+  // sin(a) and cos(a) of the same a are emitted together (sin first) as one kExecSinCos pair;
+  // moving either up to the other keeps the order topological (both read only a).
+  std::vector<bool> emitted(nodes_.size(), false);
+  const auto emit = [&](std::size_t k) {
+    const Node& n = nodes_[k];
+    Instruction ins;
+    ins.op = n.op;
+    ins.exec = static_cast<std::uint8_t>(n.op);
+    ins.a = slot[n.a];
+    ins.b = n.b >= 0 ? slot[n.b] : 0;
+    ins.power = n.power;
+    slot[k] = first + static_cast<std::int32_t>(p.code_.size());
+    p.code_.push_back(ins);
+    emitted[k] = true;
+  };
+  const auto partner = [&](std::size_t k) -> std::int32_t {
+    const Node& n = nodes_[k];
+    if (n.op != OpCode::kSin && n.op != OpCode::kCos) return -1;
+    const OpCode other = n.op == OpCode::kSin ? OpCode::kCos : OpCode::kSin;
+    const auto it = op_cache_.find(std::make_tuple(static_cast<int>(other), n.a, -1, 0));
+    if (it == op_cache_.end() || !used[it->second] || emitted[it->second]) return -1;
+    return it->second;
+  };
   for (const bool pass_late : {false, true}) {
     for (std::size_t k = 0; k < nodes_.size(); ++k) {
-      if (!used[k] || nodes_[k].kind != Node::kOp || late[k] != pass_late) continue;
-      const Node& n = nodes_[k];
-      Instruction ins;
-      ins.op = n.op;
-      ins.a = slot[n.a];
-      ins.b = n.b >= 0 ? slot[n.b] : 0;
-      ins.power = n.power;
-      slot[k] = first + static_cast<std::int32_t>(p.code_.size());
-      p.code_.push_back(ins);
+      if (!used[k] || emitted[k] || nodes_[k].kind != Node::kOp || late[k] != pass_late) continue;
+      if (const std::int32_t q = partner(k); q >= 0) {
+        const bool k_is_sin = nodes_[k].op == OpCode::kSin;
+        emit(k_is_sin ? k : static_cast<std::size_t>(q));
+        p.code_.back().exec = kExecSinCos;
+        emit(k_is_sin ? static_cast<std::size_t>(q) : k);
+        continue;
+      }
+      emit(k);
     }
     if (!pass_late) p.num_early_ = static_cast<int>(p.code_.size());
+  }
+  // Pair superinstructions: two consecutive fusable ops on the same side of num_early.
+  for (std::size_t i = 0; i + 1 < p.code_.size();) {
+    Instruction& x = p.code_[i];
+    const Instruction& y = p.code_[i + 1];
+    const int fx = expression_detail::Fusable(x.op, x.power), fy = expression_detail::Fusable(y.op, y.power);
+    const bool same_side = (i + 1 < static_cast<std::size_t>(p.num_early_)) ||
+                           (i >= static_cast<std::size_t>(p.num_early_));
+    // Link code of instruction z reading the result in slot t (see kExecChain3), or -1.
+    const auto link = [](Instruction& z, std::int32_t t) {
+      const int fz = expression_detail::Fusable(z.op, z.power);
+      if (z.exec == kExecSinCos || fz < 0) return -1;
+      if (fz == 3) return z.a == t ? 3 : -1;
+      if (z.a == t) {
+        z.other = z.b;
+        return fz;
+      }
+      if (z.b == t) {
+        z.other = z.a;
+        return fz == 1 ? 4 : fz;
+      }
+      return -1;
+    };
+    const std::int32_t xs = first + static_cast<std::int32_t>(i);
+    const bool triple_side = i + 2 < p.code_.size() &&
+                             ((i + 2 < static_cast<std::size_t>(p.num_early_)) ||
+                              (i >= static_cast<std::size_t>(p.num_early_)));
+    int ly = -1, lz = -1;
+    if (fx >= 0 && x.exec != kExecSinCos && triple_side) {
+      ly = link(p.code_[i + 1], xs);
+      if (ly >= 0) lz = link(p.code_[i + 2], xs + 1);
+    }
+    if (x.exec == kExecSinCos) {
+      i += 2;
+    } else if (ly >= 0 && lz >= 0) {
+      x.exec = static_cast<std::uint8_t>(kExecChain3 + 25 * fx + 5 * ly + lz);
+      i += 3;
+    } else if (fx >= 0 && fy >= 0 && same_side && y.exec != kExecSinCos) {
+      const int f = y.a == xs ? 1 : (y.b == xs && fy != 3) ? 2 : 0;
+      x.exec = static_cast<std::uint8_t>(kExecPair + 16 * f + 4 * fx + fy);
+      i += 2;
+    } else {
+      ++i;
+    }
   }
   p.late_.assign(static_cast<std::size_t>(num_inputs_), false);
   for (int i = 0; i < num_inputs_ && i < static_cast<int>(late_inputs.size()); ++i) p.late_[i] = late_inputs[i];

@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <string>
@@ -33,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "bounds/dual.h"
 #include "bounds/interval.h"
 
 namespace fbv::clf {
@@ -69,13 +71,38 @@ enum class OpCode : std::uint8_t {
 /// Name of an op as written in expressions ("+", "sin", ...).
 const char* OpName(OpCode op);
 
+/// Dispatch codes of the interpreter, chosen by ExpressionCompiler::Compile (the semantics of
+/// every instruction stay those of its OpCode; the structural analyses read only `op`):
+///  - the value of the OpCode: the instruction alone;
+///  - kExecSinCos: a kSin whose next instruction is the kCos of the same argument: both values
+///    come from one paired evaluation (expression_detail::SinCos, identical to separate sin, cos);
+///  - kExecPair + 16 * f + 4 * i + j: this instruction and the next one in one dispatch (a
+///    superinstruction, double with GCC/Clang only), i and j the expression_detail::Fusable numbers (+ - * ^2)
+///    of their ops, f = 1 (2) when the next one's first (second) operand is this one's result;
+///  - kExecChain3 + 25 * i + 5 * j + k: this instruction (op i) and the next two, each of which
+///    reads the result of the one before it (links j, k of expression_detail::Link: t + o, t - o,
+///    t * o, t^2, o - t, where t is that result, kept in a register, and o is slot `other`);
+///    double only. + and * take t as their first operand, which is exact (IEEE + and * commute).
+///    Fewer dispatches and the register forwarding are what bring an interpreted double G within
+///    a small factor of compiled code (bench/expression_bench.cc).
+/// The later instructions of a pair or triple are never dispatched on their own; all of them are
+/// on the same side of Program::num_early().
+inline constexpr std::uint8_t kExecSinCos = 32;
+inline constexpr std::uint8_t kExecPair = 33;
+inline constexpr std::uint8_t kExecChain3 = kExecPair + 48;
+
 /// One instruction: slot[dst] = op(slot[a], slot[b]) (b unused for unary ops; `power` for kPow).
 /// The destination slot of instruction i is first_instruction_slot + i.
 struct Instruction {
   OpCode op;
+  /// Dispatch code (see kExecSinCos); Compile sets it, static_cast<std::uint8_t>(op) when alone.
+  std::uint8_t exec = 0;
   std::int32_t a = 0;
   std::int32_t b = 0;
   std::int32_t power = 0;
+  /// For the second and third instruction of a kExecChain3: the operand that is not the result
+  /// of the instruction before (set by Compile; unused otherwise).
+  std::int32_t other = 0;
 };
 
 namespace expression_detail {
@@ -115,6 +142,115 @@ T Pow(const T& x, int n) {
     if (n == 2) return Square(x);  // the dual numbers of bounds/dual.h (tight value enclosure)
     return pow(x, n);
   }
+}
+
+template <typename T>
+struct IsDual : std::false_type {};
+template <typename S, int N>
+struct IsDual<bounds::Dual<S, N>> : std::true_type {};
+
+/// s = sin(x), c = cos(x), bit for bit as the separate calls (ADL sin and cos) give them, with the
+/// shared work done once: one glibc sincos for double (the same algorithm as sin and cos), one
+/// evaluation of the value's sin and cos for dual numbers (whose sin and cos both need both).
+/// Interval types call sin and cos (Boost's enclosures, unchanged).
+template <typename T>
+void SinCos(const T& x, T& s, T& c) {
+  if constexpr (std::is_same_v<T, double>) {
+    ::sincos(x, &s, &c);
+  } else if constexpr (IsDual<T>::value) {
+    using S = typename T::Scalar;
+    S sv, cv;
+    SinCos<S>(x.v, sv, cv);
+    // bounds::sin(Dual) = Scaled(sin v, cos v, x), bounds::cos(Dual) = Scaled(cos v, -sin v, x).
+    s = bounds::dual_detail::Scaled(sv, cv, x);
+    c = bounds::dual_detail::Scaled(cv, S(-sv), x);
+  } else {
+    using std::sin, std::cos;
+    s = sin(x);
+    c = cos(x);
+  }
+}
+
+/// out = x + y, x - y, x * y, x^2 and -x for fixed-size dual numbers, written straight into the
+/// destination slot (no temporary): the same formulas, in the same order, as bounds/dual.h
+/// (Combine: d = fa(x.d) + fb(y.d); Scaled: d = a * x.d), so the results are bit for bit those of
+/// the operators. @pre out is neither x nor y.
+template <int kOp, typename S, int N>
+inline void DualInto(const bounds::Dual<S, N>& x, const bounds::Dual<S, N>& y, bounds::Dual<S, N>& out) {
+  if constexpr (kOp == 0) {
+    out.v = x.v + y.v;
+    for (int i = 0; i < N; ++i) out.d[i] = x.d[i] + y.d[i];
+  } else if constexpr (kOp == 1) {
+    out.v = x.v - y.v;
+    for (int i = 0; i < N; ++i) out.d[i] = x.d[i] + (-y.d[i]);
+  } else if constexpr (kOp == 2) {
+    const S xv = x.v, yv = y.v;
+    out.v = xv * yv;
+    for (int i = 0; i < N; ++i) out.d[i] = yv * x.d[i] + xv * y.d[i];
+  } else if constexpr (kOp == 3) {
+    using bounds::dual_detail::Sq;
+    const S a = S(S(2.0) * x.v);
+    out.v = Sq(x.v);
+    for (int i = 0; i < N; ++i) out.d[i] = a * x.d[i];
+  } else {
+    out.v = -x.v;
+    const S m = S(-1.0);
+    for (int i = 0; i < N; ++i) out.d[i] = m * x.d[i];
+  }
+}
+
+template <typename T>
+struct IsFixedDual : std::false_type {};
+template <typename S, int N>
+struct IsFixedDual<bounds::Dual<S, N>> : std::bool_constant<(N > 0)> {};
+
+/// The ops that take part in pair superinstructions, numbered 0..3 (-1: not fusable).
+constexpr int Fusable(OpCode op, int power) {
+  return op == OpCode::kAdd ? 0 : op == OpCode::kSub ? 1 : op == OpCode::kMul ? 2
+       : (op == OpCode::kPow && power == 2) ? 3 : -1;
+}
+
+/// One fusable op k (0 +, 1 -, 2 *, 3 ^2) of operands x, y.
+template <int kK, typename T>
+inline T Do(const T& x, const T& y) {
+  if constexpr (kK == 0) return x + y;
+  if constexpr (kK == 1) return x - y;
+  if constexpr (kK == 2) return x * y;
+  if constexpr (kK == 3) return Pow(x, 2);
+}
+
+/// The pair superinstruction kExecPair + 16 * kF + 4 * kI + kJ over double: ops kI at `x` and kJ
+/// at the next instruction `y`; kF = 1 (2) when y's first (second) operand is x's result, which
+/// is then taken from a register instead of a reload of the slot just stored (0: independent).
+template <int kF, int kI, int kJ>
+inline void Pair(const Instruction* x, const double* s, double* dst) {
+  const double t = Do<kI>(s[x->a], s[x->b]);
+  dst[0] = t;
+  const Instruction* y = x + 1;
+  if constexpr (kF == 1) dst[1] = Do<kJ>(t, s[y->b]);
+  if constexpr (kF == 2) dst[1] = Do<kJ>(s[y->a], t);
+  if constexpr (kF == 0) dst[1] = Do<kJ>(s[y->a], s[y->b]);
+}
+
+/// A link of a chain: t op o for the link codes 0 +, 1 -, 2 *, 3 t^2 (o unused), 4 o - t.
+template <int kL>
+inline double Link(double t, double o) {
+  if constexpr (kL == 0) return t + o;
+  if constexpr (kL == 1) return t - o;
+  if constexpr (kL == 2) return t * o;
+  if constexpr (kL == 3) return Pow(t, 2);
+  if constexpr (kL == 4) return o - t;
+}
+
+/// The chain superinstruction kExecChain3 + 25 * kI + 5 * kJ + kK over double (see kExecChain3).
+template <int kI, int kJ, int kK>
+inline void Chain3(const Instruction* x, const double* s, double* dst) {
+  double t = Do<kI>(s[x[0].a], s[x[0].b]);
+  dst[0] = t;
+  t = Link<kJ>(t, s[x[1].other]);
+  dst[1] = t;
+  t = Link<kK>(t, s[x[2].other]);
+  dst[2] = t;
 }
 
 template <typename T>
@@ -281,28 +417,143 @@ void Program::Run(const T* /*in*/, T* out, T* s, std::size_t first) const {
   using std::sin, std::cos, std::tan, std::exp, std::log, std::sqrt, std::abs, std::atan,
       std::tanh;
   T* r = s + num_inputs_ + constants_.size();
+  const Instruction* code = code_.data();
   const std::size_t ncode = code_.size();
+  // The pair and triple superinstructions only pay for double (for heavier scalars the dispatch
+  // is a small part of the cost): other types (and compilers without labels as values) dispatch
+  // on `op`, so the later instructions of a superinstruction run on their own; kExecSinCos is
+  // used by every type.
+  constexpr bool kPairs = std::is_same_v<T, double>;
+#if defined(__GNUC__)
+  if constexpr (kPairs) {
+    // Direct threading (GNU labels as values): each handler ends with its own indirect jump to
+    // the next instruction's handler, which predicts better than one shared switch.
+    if (first >= ncode) goto done;
+    {
+      static const void* const kTable[kExecChain3 + 100] = {
+          &&op_add, &&op_sub, &&op_mul, &&op_div, &&op_neg, &&op_pow, &&op_sin, &&op_cos, &&op_tan,
+          &&op_exp, &&op_log, &&op_sqrt, &&op_abs, &&op_atan, &&op_tanh, &&op_min, &&op_max,
+          &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad,
+          &&bad, &&bad, &&op_sincos,
+#define FBV_L4(F, I) &&pair_##F##_##I##_0, &&pair_##F##_##I##_1, &&pair_##F##_##I##_2, &&pair_##F##_##I##_3,
+#define FBV_L16(F) FBV_L4(F, 0) FBV_L4(F, 1) FBV_L4(F, 2) FBV_L4(F, 3)
+          FBV_L16(0) FBV_L16(1) FBV_L16(2)
+#define FBV_T5(I, J) &&chain_##I##_##J##_0, &&chain_##I##_##J##_1, &&chain_##I##_##J##_2, &&chain_##I##_##J##_3, &&chain_##I##_##J##_4,
+#define FBV_T25(I) FBV_T5(I, 0) FBV_T5(I, 1) FBV_T5(I, 2) FBV_T5(I, 3) FBV_T5(I, 4)
+          FBV_T25(0) FBV_T25(1) FBV_T25(2) FBV_T25(3)
+#undef FBV_T25
+#undef FBV_T5
+#undef FBV_L16
+#undef FBV_L4
+      };
+      std::size_t i = first;
+      const Instruction* ip = code + i;
+#define FBV_NEXT(STEP)                  \
+  i += (STEP);                          \
+  if (i >= ncode) goto done;            \
+  ip = code + i;                        \
+  goto* kTable[ip->exec];
+      goto* kTable[ip->exec];
+#define FBV_OP(LABEL, EXPR)      \
+  LABEL : {                      \
+    const T& a = s[ip->a];       \
+    r[i] = EXPR;                 \
+    FBV_NEXT(1)                  \
+  }
+      FBV_OP(op_add, a + s[ip->b])
+      FBV_OP(op_sub, a - s[ip->b])
+      FBV_OP(op_mul, a * s[ip->b])
+      FBV_OP(op_div, a / s[ip->b])
+      FBV_OP(op_neg, -a)
+      FBV_OP(op_pow, expression_detail::Pow(a, ip->power))
+      FBV_OP(op_sin, sin(a))
+      FBV_OP(op_cos, cos(a))
+      FBV_OP(op_tan, tan(a))
+      FBV_OP(op_exp, exp(a))
+      FBV_OP(op_log, log(a))
+      FBV_OP(op_sqrt, sqrt(a))
+      FBV_OP(op_abs, abs(a))
+      FBV_OP(op_atan, atan(a))
+      FBV_OP(op_tanh, tanh(a))
+      FBV_OP(op_min, expression_detail::Min(a, s[ip->b]))
+      FBV_OP(op_max, expression_detail::Max(a, s[ip->b]))
+#undef FBV_OP
+    op_sincos:
+      expression_detail::SinCos(s[ip->a], r[i], r[i + 1]);
+      FBV_NEXT(2)
+#define FBV_P(F, I, J)                                    \
+  pair_##F##_##I##_##J : expression_detail::Pair<F, I, J>(ip, s, r + i); \
+  FBV_NEXT(2)
+#define FBV_P4(F, I) FBV_P(F, I, 0) FBV_P(F, I, 1) FBV_P(F, I, 2) FBV_P(F, I, 3)
+#define FBV_P16(F) FBV_P4(F, 0) FBV_P4(F, 1) FBV_P4(F, 2) FBV_P4(F, 3)
+      FBV_P16(0) FBV_P16(1) FBV_P16(2)
+#define FBV_T(I, J, K)                                                        \
+  chain_##I##_##J##_##K : expression_detail::Chain3<I, J, K>(ip, s, r + i); \
+  FBV_NEXT(3)
+#define FBV_T5(I, J) FBV_T(I, J, 0) FBV_T(I, J, 1) FBV_T(I, J, 2) FBV_T(I, J, 3) FBV_T(I, J, 4)
+#define FBV_T25(I) FBV_T5(I, 0) FBV_T5(I, 1) FBV_T5(I, 2) FBV_T5(I, 3) FBV_T5(I, 4)
+      FBV_T25(0) FBV_T25(1) FBV_T25(2) FBV_T25(3)
+#undef FBV_T25
+#undef FBV_T5
+#undef FBV_T
+#undef FBV_P16
+#undef FBV_P4
+#undef FBV_P
+#undef FBV_NEXT
+    bad:
+      std::abort();  // not an exec code that Compile emits
+    }
+  done:
+    for (std::size_t k = 0; k < outputs_.size(); ++k) out[k] = s[outputs_[k]];
+    return;
+  }
+#endif
   for (std::size_t i = first; i < ncode; ++i) {
-    const Instruction& ins = code_[i];
+    const Instruction& ins = code[i];
     const T& a = s[ins.a];
-    switch (ins.op) {
-      case OpCode::kAdd: r[i] = a + s[ins.b]; break;
-      case OpCode::kSub: r[i] = a - s[ins.b]; break;
-      case OpCode::kMul: r[i] = a * s[ins.b]; break;
-      case OpCode::kDiv: r[i] = a / s[ins.b]; break;
-      case OpCode::kNeg: r[i] = -a; break;
-      case OpCode::kPow: r[i] = expression_detail::Pow(a, ins.power); break;
-      case OpCode::kSin: r[i] = sin(a); break;
-      case OpCode::kCos: r[i] = cos(a); break;
-      case OpCode::kTan: r[i] = tan(a); break;
-      case OpCode::kExp: r[i] = exp(a); break;
-      case OpCode::kLog: r[i] = log(a); break;
-      case OpCode::kSqrt: r[i] = sqrt(a); break;
-      case OpCode::kAbs: r[i] = abs(a); break;
-      case OpCode::kAtan: r[i] = atan(a); break;
-      case OpCode::kTanh: r[i] = tanh(a); break;
-      case OpCode::kMin: r[i] = expression_detail::Min(a, s[ins.b]); break;
-      case OpCode::kMax: r[i] = expression_detail::Max(a, s[ins.b]); break;
+    const int exec = ins.exec == kExecSinCos ? kExecSinCos : static_cast<int>(ins.op);
+    if constexpr (expression_detail::IsFixedDual<T>::value) {
+      switch (exec) {
+        case static_cast<int>(OpCode::kAdd): expression_detail::DualInto<0>(a, s[ins.b], r[i]); continue;
+        case static_cast<int>(OpCode::kSub): expression_detail::DualInto<1>(a, s[ins.b], r[i]); continue;
+        case static_cast<int>(OpCode::kMul): expression_detail::DualInto<2>(a, s[ins.b], r[i]); continue;
+        case static_cast<int>(OpCode::kNeg): expression_detail::DualInto<4>(a, a, r[i]); continue;
+        case static_cast<int>(OpCode::kPow):
+          if (ins.power == 2) {
+            expression_detail::DualInto<3>(a, a, r[i]);
+            continue;
+          }
+          break;
+        default: break;
+      }
+    }
+    switch (exec) {
+#define FBV_EXPRESSION_OP(OP, EXPR) \
+  case static_cast<int>(OpCode::OP): r[i] = EXPR; break;
+      FBV_EXPRESSION_OP(kAdd, a + s[ins.b])
+      FBV_EXPRESSION_OP(kSub, a - s[ins.b])
+      FBV_EXPRESSION_OP(kMul, a * s[ins.b])
+      FBV_EXPRESSION_OP(kDiv, a / s[ins.b])
+      FBV_EXPRESSION_OP(kNeg, -a)
+      FBV_EXPRESSION_OP(kPow, expression_detail::Pow(a, ins.power))
+      FBV_EXPRESSION_OP(kSin, sin(a))
+      FBV_EXPRESSION_OP(kCos, cos(a))
+      FBV_EXPRESSION_OP(kTan, tan(a))
+      FBV_EXPRESSION_OP(kExp, exp(a))
+      FBV_EXPRESSION_OP(kLog, log(a))
+      FBV_EXPRESSION_OP(kSqrt, sqrt(a))
+      FBV_EXPRESSION_OP(kAbs, abs(a))
+      FBV_EXPRESSION_OP(kAtan, atan(a))
+      FBV_EXPRESSION_OP(kTanh, tanh(a))
+      FBV_EXPRESSION_OP(kMin, expression_detail::Min(a, s[ins.b]))
+      FBV_EXPRESSION_OP(kMax, expression_detail::Max(a, s[ins.b]))
+#undef FBV_EXPRESSION_OP
+      case kExecSinCos:
+        expression_detail::SinCos(a, r[i], r[i + 1]);
+        ++i;
+        break;
+      default:
+        break;
     }
   }
   for (std::size_t k = 0; k < outputs_.size(); ++k) out[k] = s[outputs_[k]];

@@ -356,3 +356,220 @@ TEST(ExpressionErrorTest, NamesMustBeFreeAndValid) {
 
 }  // namespace
 }  // namespace fbv::clf
+
+// ---- the compiled form: sin/cos pairing and superinstructions -----------------------------------
+
+namespace fbv::clf {
+namespace {
+
+using bounds::Interval;
+
+namespace superinstructions {
+
+/// The program evaluated instruction by instruction by op alone (no pairing, no
+/// superinstructions, no forwarding): the reference for Program::Eval.
+template <typename T>
+std::vector<T> Reference(const Program& p, const std::vector<T>& in) {
+  using std::sin, std::cos, std::tan, std::exp, std::log, std::sqrt, std::abs, std::atan, std::tanh;
+  std::vector<T> s(in);
+  for (const Constant& c : p.constants()) s.push_back(expression_detail::FromConstant<T>(c));
+  for (const Instruction& ins : p.code()) {
+    const T a = s[ins.a];
+    const T b = s[ins.b];
+    T r;
+    switch (ins.op) {
+      case OpCode::kAdd: r = a + b; break;
+      case OpCode::kSub: r = a - b; break;
+      case OpCode::kMul: r = a * b; break;
+      case OpCode::kDiv: r = a / b; break;
+      case OpCode::kNeg: r = -a; break;
+      case OpCode::kPow: r = expression_detail::Pow(a, ins.power); break;
+      case OpCode::kSin: r = sin(a); break;
+      case OpCode::kCos: r = cos(a); break;
+      case OpCode::kTan: r = tan(a); break;
+      case OpCode::kExp: r = exp(a); break;
+      case OpCode::kLog: r = log(a); break;
+      case OpCode::kSqrt: r = sqrt(a); break;
+      case OpCode::kAbs: r = abs(a); break;
+      case OpCode::kAtan: r = atan(a); break;
+      case OpCode::kTanh: r = tanh(a); break;
+      case OpCode::kMin: r = expression_detail::Min(a, b); break;
+      case OpCode::kMax: r = expression_detail::Max(a, b); break;
+    }
+    s.push_back(r);
+  }
+  std::vector<T> out;
+  for (std::int32_t o : p.outputs()) out.push_back(s[o]);
+  return out;
+}
+
+bool Same(double x, double y) {
+  return (std::isnan(x) && std::isnan(y)) || (x == y && std::signbit(x) == std::signbit(y));
+}
+template <typename I>
+  requires bounds::kIsInterval<I>
+bool Same(const I& x, const I& y) {
+  return Same(x.lower(), y.lower()) && Same(x.upper(), y.upper());
+}
+template <typename S, int N>
+bool Same(const bounds::Dual<S, N>& x, const bounds::Dual<S, N>& y) {
+  if (!Same(x.v, y.v) || x.d.size() != y.d.size()) return false;
+  for (std::size_t i = 0; i < x.d.size(); ++i)
+    if (!Same(x.d[i], y.d[i])) return false;
+  return true;
+}
+
+template <typename T>
+T Lift(double v, int i, bool box);
+template <>
+double Lift<double>(double v, int, bool) { return v; }
+template <>
+Interval Lift<Interval>(double v, int, bool box) { return box ? Interval(v - 0.125, v + 0.0625) : Interval(v); }
+template <>
+bounds::FastInterval Lift<bounds::FastInterval>(double v, int i, bool box) { return bounds::ToFast(Lift<Interval>(v, i, box)); }
+template <typename D>
+  requires(!std::is_same_v<D, double> && !bounds::kIsInterval<D>)
+D Lift(double v, int i, bool box) {
+  return D::Variable(Lift<typename D::Scalar>(v, i, box), i, 4);
+}
+
+/// The ENDI G, a chain of every fusable op, sin/cos pairs (also cos before sin, also of a
+/// non-input), and ops that are never fused, over x1, x2, u (early) and lam (late).
+const char* const kTexts[] = {
+    "x1^2 + x2^2 + 2*u^2 - 2*u*(x1*cos(lam) + x2*sin(lam)) + ((x1 - 2*x2*cos(lam))^2 + (u - sin(lam)*x1^2)^2) / 2",
+    "((((x1*x2 + u) - x1) * x2)^2 - u*lam + lam^2) * (x1 - x2) - (u + x1)*(x2 - lam)",
+    "cos(x1 + lam) * sin(x1 + lam) + sin(x2)^2 + cos(x2)^2 - cos(u)",
+    "exp(x1/4) * tanh(lam) + abs(x2 - u) - min(x1, lam, u^3) + max(x2, 0.1) * atan(u) + sqrt(x1^2 + 1) - log(2 + x2^2)",
+    "x1*x2*u*lam - x1 - x2 - u - lam + x1^-2 - (x2 + 3)^3 / (lam + 5)",
+};
+
+template <typename T>
+void ExpectSameAsReference(bool box) {
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  for (const char* text : kTexts) {
+    ExpressionCompiler c;
+    for (const char* n : {"x1", "x2", "u", "lam"}) c.DeclareInput(n, {});
+    const Program p = c.Compile({c.Parse(text, {})}, {false, false, false, true});
+    for (int k = 0; k < 200; ++k) {
+      std::vector<T> in;
+      for (int i = 0; i < 4; ++i) in.push_back(Lift<T>(U(rng), i, box));
+      const std::vector<T> want = Reference(p, in);
+      std::vector<T> work, got(1);
+      p.Eval(in.data(), got.data(), work);
+      ASSERT_TRUE(Same(got[0], want[0])) << text << " at sample " << k;
+      in[3] = Lift<T>(U(rng), 3, box);  // new lambda: EvalLate starts inside the late group
+      const std::vector<T> want_late = Reference(p, in);
+      p.EvalLate(in.data(), got.data(), work);
+      ASSERT_TRUE(Same(got[0], want_late[0])) << text << " (EvalLate) at sample " << k;
+    }
+  }
+}
+
+}  // namespace superinstructions
+
+TEST(ExpressionCompiledFormTest, SinAndCosOfOneArgumentArePaired) {
+  ExpressionCompiler c;
+  c.DeclareInput("x", {});
+  c.DeclareInput("lam", {});
+  const Program p = c.Compile({c.Parse("cos(lam)*x + sin(lam) + sin(x) + cos(2*x)", {})}, {false, true});
+  int pairs = 0;
+  for (std::size_t i = 0; i < p.code().size(); ++i) {
+    if (p.code()[i].exec != kExecSinCos) continue;
+    ++pairs;
+    ASSERT_LT(i + 1, p.code().size());
+    EXPECT_EQ(p.code()[i].op, OpCode::kSin);
+    EXPECT_EQ(p.code()[i + 1].op, OpCode::kCos);
+    EXPECT_EQ(p.code()[i + 1].a, p.code()[i].a);
+  }
+  EXPECT_EQ(pairs, 1);  // sin(lam), cos(lam); sin(x) and cos(2x) have different arguments
+}
+
+TEST(ExpressionCompiledFormTest, SinCosIsBitForBitSinAndCos) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-40.0, 40.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double x = k < 8 ? std::vector<double>{0.0, -0.0, M_PI, 1e-300, 1e22, -1e300, 0.5, 710.0}[k] : U(rng);
+    double s = 0.0, c = 0.0;
+    expression_detail::SinCos(x, s, c);
+    ASSERT_TRUE(superinstructions::Same(s, std::sin(x))) << x;
+    ASSERT_TRUE(superinstructions::Same(c, std::cos(x))) << x;
+    bounds::Dual<double, 2> d = bounds::Dual<double, 2>::Variable(x, 0), ds, dc;
+    expression_detail::SinCos(d, ds, dc);
+    ASSERT_TRUE(superinstructions::Same(ds, sin(d))) << x;
+    ASSERT_TRUE(superinstructions::Same(dc, cos(d))) << x;
+    const Interval X(x, x + 0.25);
+    Interval is, ic;
+    expression_detail::SinCos(X, is, ic);
+    ASSERT_TRUE(superinstructions::Same(is, sin(X)) && superinstructions::Same(ic, cos(X))) << x;
+  }
+  for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    double s = 0.0, c = 0.0;
+    expression_detail::SinCos(v, s, c);
+    EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  }
+}
+
+TEST(ExpressionCompiledFormTest, FusedInstructionsAreEmittedForChains) {
+  ExpressionCompiler c;
+  c.DeclareInput("x", {});
+  const Program p = c.Compile({c.Parse("((x*x + x) * x - x)^2 + x", {})});
+  int fused = 0;
+  for (const Instruction& ins : p.code()) fused += ins.exec >= kExecPair;
+  EXPECT_GT(fused, 0);
+  EXPECT_EQ(p.Eval(std::vector<double>{1.5})[0], std::pow((1.5 * 1.5 + 1.5) * 1.5 - 1.5, 2) + 1.5);
+}
+
+TEST(ExpressionCompiledFormTest, DoubleIsBitForBitTheReference) { superinstructions::ExpectSameAsReference<double>(false); }
+TEST(ExpressionCompiledFormTest, IntervalIsBitForBitTheReference) {
+  superinstructions::ExpectSameAsReference<Interval>(false);
+  superinstructions::ExpectSameAsReference<Interval>(true);
+}
+TEST(ExpressionCompiledFormTest, FastIntervalIsBitForBitTheReference) {
+  bounds::UpwardScope upward;
+  superinstructions::ExpectSameAsReference<bounds::FastInterval>(true);
+}
+TEST(ExpressionCompiledFormTest, DualsAreBitForBitTheReference) {
+  superinstructions::ExpectSameAsReference<bounds::Dual<double, 4>>(false);
+  superinstructions::ExpectSameAsReference<bounds::Dual<double, bounds::kDynamic>>(false);
+  superinstructions::ExpectSameAsReference<bounds::Dual<Interval, 4>>(true);
+  bounds::UpwardScope upward;
+  superinstructions::ExpectSameAsReference<bounds::Dual<bounds::FastInterval, 4>>(true);
+  superinstructions::ExpectSameAsReference<bounds::Dual<bounds::FastInterval, 5>>(false);
+}
+
+/// The ENDI-like G of kTexts[0] in long double at sampled points lies in the Interval value at
+/// the point and in the Interval value over a box around it (an MPFR-free 64-bit-mantissa oracle;
+/// the enclosures are at least 1 ulp of double wide, 2048 times the long double error).
+TEST(ExpressionCompiledFormTest, EnclosuresContainLongDoubleReferences) {
+  ExpressionCompiler c;
+  for (const char* n : {"x1", "x2", "u", "lam"}) c.DeclareInput(n, {});
+  const Program p = c.Compile({c.Parse(superinstructions::kTexts[0], {})}, {false, false, false, true});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  for (int k = 0; k < 2000; ++k) {
+    const long double x1 = U(rng), x2 = U(rng), u = U(rng), lam = 4 * U(rng);
+    const long double cl = cosl(lam), sl = sinl(lam);
+    const long double ref = x1 * x1 + x2 * x2 + 2 * u * u - 2 * u * (x1 * cl + x2 * sl) +
+                            ((x1 - 2 * x2 * cl) * (x1 - 2 * x2 * cl) + (u - sl * x1 * x1) * (u - sl * x1 * x1)) / 2;
+    const std::vector<double> pt{double(x1), double(x2), double(u), double(lam)};
+    std::vector<Interval> at, box;
+    for (double v : pt) {
+      at.emplace_back(v);
+      box.emplace_back(v - 1e-3, v + 1e-3);
+    }
+    for (const Interval& e : {p.Eval(at)[0], p.Eval(box)[0]}) {
+      ASSERT_LE(static_cast<long double>(e.lower()), ref) << k;
+      ASSERT_GE(static_cast<long double>(e.upper()), ref) << k;
+    }
+    bounds::UpwardScope upward;
+    std::vector<bounds::FastInterval> fat;
+    for (const Interval& v : at) fat.push_back(bounds::ToFast(v));
+    const bounds::FastInterval f = p.Eval(fat)[0];
+    ASSERT_LE(static_cast<long double>(f.lower()), ref) << k;
+    ASSERT_GE(static_cast<long double>(f.upper()), ref) << k;
+  }
+}
+
+}  // namespace
+}  // namespace fbv::clf
