@@ -10,6 +10,7 @@
 #include <fstream>
 #include <random>
 #include <set>
+#include <type_traits>
 #include <sstream>
 
 #include "bounds/dual.h"
@@ -27,8 +28,6 @@ using bounds::IVec;
 using bounds::Mat;
 using bounds::Vec;
 using bounds::FastInterval;
-using DualD = bounds::Dual<double, bounds::kDynamic>;
-using DualF = bounds::Dual<FastInterval, bounds::kDynamic>;
 
 // ---- YAML helpers ------------------------------------------------------------------------------
 
@@ -117,6 +116,33 @@ std::vector<T>& Work() {
   return work;
 }
 
+/// Calls f(std::integral_constant<int, N>{}) with the smallest fixed gradient size N >= n of
+/// {1, ..., 6, 8}, or N = bounds::kDynamic for n > 8. Fixed-size duals keep their gradient in a
+/// std::array, so a program evaluated over them allocates nothing; a gradient of size N > n has
+/// zero components beyond n (seeded variables are 0, ..., n - 1).
+template <typename F>
+decltype(auto) WithGradientSize(int n, F&& f) {
+  switch (n) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 5: return f(std::integral_constant<int, 5>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7:
+    case 8: return f(std::integral_constant<int, 8>{});
+    default: return f(std::integral_constant<int, bounds::kDynamic>{});
+  }
+}
+
+/// A thread-local buffer of `size` values of T (reused across calls; no allocation once grown).
+template <typename T, int kTag = 0>
+T* Buffer(std::size_t size) {
+  thread_local std::vector<T> buf;
+  if (buf.size() < size) buf.resize(size);
+  return buf.data();
+}
+
 /// The bounds::Problem members about the system, shared by the three CLF kinds.
 template <typename Base>
 class FileDynamics : public Base {
@@ -159,24 +185,32 @@ class FileDynamics : public Base {
     const int n = sys_.n(), m = sys_.m();
     bounds::IMat J = bounds::IMat::Constant(n, n, Interval(0.0));
     bounds::UpwardScope upward;
-    std::vector<DualF> in(static_cast<std::size_t>(n + m)), res(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(x[i]), i, n);
-    for (int j = 0; j < m; ++j) in[n + j] = DualF(bounds::ToFast(u[j]));
-    sys_.f.Eval(in.data(), res.data(), Work<DualF>());
-    for (int k = 0; k < n; ++k)
-      for (int i = 0; i < static_cast<int>(res[k].d.size()) && i < n; ++i) J(k, i) = bounds::ToInterval(res[k].d[i]);
+    WithGradientSize(n, [&](auto size) {
+      using D = bounds::Dual<FastInterval, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n + m));
+      D* res = Buffer<D, 1>(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(bounds::ToFast(x[i]), i, n);
+      for (int j = 0; j < m; ++j) in[n + j] = D(bounds::ToFast(u[j]));
+      sys_.f.Eval(in, res, Work<D>());
+      for (int k = 0; k < n; ++k)
+        for (int i = 0; i < static_cast<int>(res[k].d.size()) && i < n; ++i) J(k, i) = bounds::ToInterval(res[k].d[i]);
+    });
     return J;
   }
   Mat InputMatrix(const Vec& x) const override {
     if (!sys_.control_affine) return Base::InputMatrix(x);
     const int n = sys_.n(), m = sys_.m();
-    std::vector<DualD> in(static_cast<std::size_t>(n + m)), res(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) in[i] = DualD(x[i]);
-    for (int j = 0; j < m; ++j) in[n + j] = DualD::Variable(0.0, j, m);
-    sys_.f.Eval(in.data(), res.data(), Work<DualD>());
     Mat G = Mat::Zero(n, m);
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < static_cast<int>(res[k].d.size()) && j < m; ++j) G(k, j) = res[k].d[j];
+    WithGradientSize(m, [&](auto size) {
+      using D = bounds::Dual<double, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n + m));
+      D* res = Buffer<D, 1>(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) in[i] = D(x[i]);
+      for (int j = 0; j < m; ++j) in[n + j] = D::Variable(0.0, j, m);
+      sys_.f.Eval(in, res, Work<D>());
+      for (int k = 0; k < n; ++k)
+        for (int j = 0; j < static_cast<int>(res[k].d.size()) && j < m; ++j) G(k, j) = res[k].d[j];
+    });
     return G;
   }
 
@@ -193,14 +227,17 @@ class ExpressionClfProblem final : public FileDynamics<bounds::Problem> {
 
   bounds::ClfPoint EvalL(const Vec& x) const override {
     const int n = sys_.n();
-    std::vector<DualD> in(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) in[i] = DualD::Variable(x[i], i, n);
-    DualD out;
-    L_.Eval(in.data(), &out, Work<DualD>());
     bounds::ClfPoint r;
-    r.value = out.v;
     Vec g = Vec::Zero(n);
-    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    WithGradientSize(n, [&](auto size) {
+      using D = bounds::Dual<double, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(x[i], i, n);
+      D out;
+      L_.Eval(in, &out, Work<D>());
+      r.value = out.v;
+      for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    });
     r.active_gradients.push_back(g);
     return r;
   }
@@ -222,11 +259,14 @@ class ExpressionClfProblem final : public FileDynamics<bounds::Problem> {
     const int n = sys_.n();
     IVec g = IVec::Constant(n, Interval(0.0));
     bounds::UpwardScope upward;
-    std::vector<DualF> in(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(box[i]), i, n);
-    DualF out;
-    L_.Eval(in.data(), &out, Work<DualF>());
-    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    WithGradientSize(n, [&](auto size) {
+      using D = bounds::Dual<FastInterval, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(bounds::ToFast(box[i]), i, n);
+      D out;
+      L_.Eval(in, &out, Work<D>());
+      for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    });
     return {g};
   }
 
@@ -243,12 +283,13 @@ struct LateCache {
   std::vector<double> key;
   std::vector<T> work;
   /// True if the memo belongs to `owner` and its key equals `key` bit for bit; else resets it.
-  bool Hit(std::uint64_t id, const std::vector<double>& k) {
-    if (owner == id && key.size() == k.size() &&
-        std::memcmp(key.data(), k.data(), k.size() * sizeof(double)) == 0)
+  bool Hit(std::uint64_t id, const std::vector<double>& k) { return Hit(id, k.data(), k.size()); }
+  /// As above for the key k[0, size).
+  bool Hit(std::uint64_t id, const double* k, std::size_t size) {
+    if (owner == id && key.size() == size && std::memcmp(key.data(), k, size * sizeof(double)) == 0)
       return true;
     owner = id;
-    key = k;
+    key.assign(k, k + size);
     return false;
   }
 };
@@ -271,10 +312,10 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
     const int n = sys_.n();
     thread_local std::vector<double> in;
     thread_local LateCache<double> cache;
-    in.resize(static_cast<std::size_t>(n));
+    in.resize(static_cast<std::size_t>(n + 1));
     for (int i = 0; i < n; ++i) in[i] = x[i];
-    const bool hit = cache.Hit(id_, in);
-    in.push_back(lambda);
+    in[n] = lambda;
+    const bool hit = cache.Hit(id_, in.data(), n);
     double out = 0.0;
     if (hit) {
       G_.EvalLate(in.data(), &out, cache.work);
@@ -285,24 +326,39 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
   }
   Vec EvalGradXG(const Vec& x, double lambda) const override {
     const int n = sys_.n();
-    std::vector<DualD> in(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) in[i] = DualD::Variable(x[i], i, n);
-    in[n] = DualD(lambda);
-    DualD out;
-    G_.Eval(in.data(), &out, Work<DualD>());
     Vec g = Vec::Zero(n);
-    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    WithGradientSize(n, [&](auto size) {
+      using D = bounds::Dual<double, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n + 1));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(x[i], i, n);
+      in[n] = D(lambda);
+      D out;
+      G_.Eval(in, &out, Work<D>());
+      for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = out.d[i];
+    });
     return g;
   }
   double EvalDGDLambda(const Vec& x, double lambda) const override {
+    // x is constant here, so the instructions that do not depend on lambda (zero derivative)
+    // are the same for every lambda at this x: memoised like EvalG.
     using D1 = bounds::Dual<double, 1>;
     const int n = sys_.n();
     thread_local std::vector<D1> in;
+    thread_local std::vector<double> key;
+    thread_local LateCache<D1> cache;
     in.resize(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) in[i] = D1(x[i]);
+    key.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      in[i] = D1(x[i]);
+      key[i] = x[i];
+    }
     in[n] = D1::Variable(lambda, 0);
     D1 out;
-    G_.Eval(in.data(), &out, Work<D1>());
+    if (cache.Hit(id_, key)) {
+      G_.EvalLate(in.data(), &out, cache.work);
+    } else {
+      G_.Eval(in.data(), &out, cache.work);
+    }
     return out.d[0];
   }
   Interval EncloseG(const IVec& box, const Interval& lambda) const override {
@@ -331,12 +387,15 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
     const int n = sys_.n();
     IVec g = IVec::Constant(n, Interval(0.0));
     bounds::UpwardScope upward;
-    std::vector<DualF> in(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) in[i] = DualF::Variable(bounds::ToFast(box[i]), i, n);
-    in[n] = DualF(bounds::ToFast(lambda));
-    DualF out;
-    G_.Eval(in.data(), &out, Work<DualF>());
-    for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    WithGradientSize(n, [&](auto size) {
+      using D = bounds::Dual<FastInterval, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n + 1));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(bounds::ToFast(box[i]), i, n);
+      in[n] = D(bounds::ToFast(lambda));
+      D out;
+      G_.Eval(in, &out, Work<D>());
+      for (int i = 0; i < static_cast<int>(out.d.size()) && i < n; ++i) g[i] = bounds::ToInterval(out.d[i]);
+    });
     return g;
   }
   Interval EncloseDGDLambda(const IVec& box, const Interval& lambda) const override {
@@ -344,11 +403,22 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
     const int n = sys_.n();
     bounds::UpwardScope upward;
     thread_local std::vector<D1> in;
+    thread_local std::vector<double> key;
+    thread_local LateCache<D1> cache;
     in.resize(static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) in[i] = D1(bounds::ToFast(box[i]));
+    key.resize(static_cast<std::size_t>(2 * n));
+    for (int i = 0; i < n; ++i) {
+      in[i] = D1(bounds::ToFast(box[i]));
+      key[2 * i] = box[i].lower();
+      key[2 * i + 1] = box[i].upper();
+    }
     in[n] = D1::Variable(bounds::ToFast(lambda), 0);
     D1 out;
-    G_.Eval(in.data(), &out, Work<D1>());
+    if (cache.Hit(id_, key)) {
+      G_.EvalLate(in.data(), &out, cache.work);
+    } else {
+      G_.Eval(in.data(), &out, cache.work);
+    }
     return bounds::ToInterval(out.d[0]);
   }
 
