@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -286,8 +287,12 @@ struct LateCache {
   bool Hit(std::uint64_t id, const std::vector<double>& k) { return Hit(id, k.data(), k.size()); }
   /// As above for the key k[0, size).
   bool Hit(std::uint64_t id, const double* k, std::size_t size) {
-    if (owner == id && key.size() == size && std::memcmp(key.data(), k, size * sizeof(double)) == 0)
-      return true;
+    if (owner == id && key.size() == size) {
+      // Bitwise equality, inline (a libc memcmp call costs as much as the late instructions).
+      std::uint64_t diff = 0;
+      for (std::size_t i = 0; i < size; ++i) diff |= std::bit_cast<std::uint64_t>(key[i]) ^ std::bit_cast<std::uint64_t>(k[i]);
+      if (diff == 0) return true;
+    }
     owner = id;
     key.assign(k, k + size);
     return false;
@@ -310,17 +315,18 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
 
   double EvalG(const Vec& x, double lambda) const override {
     const int n = sys_.n();
-    thread_local std::vector<double> in;
     thread_local LateCache<double> cache;
-    in.resize(static_cast<std::size_t>(n + 1));
+    constexpr int kStack = 16;
+    double stack[kStack];
+    double* in = n + 1 <= kStack ? stack : Buffer<double>(static_cast<std::size_t>(n + 1));
     for (int i = 0; i < n; ++i) in[i] = x[i];
     in[n] = lambda;
-    const bool hit = cache.Hit(id_, in.data(), n);
+    const bool hit = cache.Hit(id_, in, static_cast<std::size_t>(n));
     double out = 0.0;
     if (hit) {
-      G_.EvalLate(in.data(), &out, cache.work);
+      G_.EvalLate(in, &out, cache.work);
     } else {
-      G_.Eval(in.data(), &out, cache.work);
+      G_.Eval(in, &out, cache.work);
     }
     return out;
   }
