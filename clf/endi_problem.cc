@@ -248,6 +248,64 @@ std::size_t TableIndex(int level, long long k) {
 
 inline FastInterval FI(const double v[2]) { return FastInterval(v[0], v[1], true); }
 
+void Store(const FastInterval& v, double out[2]) {
+  out[0] = v.lower();
+  out[1] = v.upper();
+}
+
+/// Enclosures of cos t and sin t for a small interval t (|t| <= 1e-2): Taylor polynomials with
+/// Lagrange remainders, |R_cos| <= h^4/24 and |R_sin| <= h^5/120 for |t| <= h. No C library call,
+/// so no rounding-mode switch. @pre an UpwardScope is alive.
+void SmallAngle(const FastInterval& t, FastInterval* c, FastInterval* s) {
+  const FastInterval h(std::max(-t.lower(), t.upper()));
+  const FastInterval h4 = boost::numeric::square(boost::numeric::square(h));
+  const double r4 = (h4 / FastInterval(24.0)).upper(), r5 = (h4 * h / FastInterval(120.0)).upper();
+  const FastInterval t2 = boost::numeric::square(t);
+  *c = FastInterval(1.0) - t2 / FastInterval(2.0) + FastInterval(-r4, r4, true);
+  *s = t - t * t2 / FastInterval(6.0) + FastInterval(-r5, r5, true);
+}
+
+/// cos and sin of (m + t) from enclosures cm, sm of cos m, sin m and a small offset t.
+void AddAngle(const double cm[2], const double sm[2], const FastInterval& t, double c_out[2],
+              double s_out[2]) {
+  FastInterval ct, st;
+  SmallAngle(t, &ct, &st);
+  const FastInterval c = FI(cm), s = FI(sm), unit(-1.0, 1.0, true);
+  Store(boost::numeric::intersect(c * ct - s * st, unit), c_out);
+  Store(boost::numeric::intersect(s * ct + c * st, unit), s_out);
+}
+
+/// The cell of a level below the table (level >= kTableLevels), from its tabulated ancestor at
+/// level kTableLevels - 1 by the addition theorems (offsets below 4e-4 in lambda): the same
+/// contract as MakeCell without its C library calls. N = kCells0 2^level is a power of two, so
+/// every offset j / N is exact in double. @pre an UpwardScope is alive.
+CellData DeepCell(const std::vector<CellData>& table, int level, long long k) {
+  const int shift = level - (kTableLevels - 1);
+  const long long ka = k >> shift;
+  const CellData& a = table[TableIndex(kTableLevels - 1, ka)];
+  const double n = std::ldexp(static_cast<double>(kCells0), level);
+  // Offsets from the ancestor's midpoint pi (2 ka + 1) / N_a, in units of pi / N.
+  const long long j0 = 2 * k - ((2 * ka + 1) << shift);
+  const Interval pi_i = bounds::Pi();
+  const FastInterval pi(pi_i.lower(), pi_i.upper(), true);
+  const FastInterval cell = pi * FastInterval(static_cast<double>(j0) / n, static_cast<double>(j0 + 2) / n, true);
+  const FastInterval mid = pi * FastInterval(static_cast<double>(j0 + 1) / n);
+  CellData cd;
+  AddAngle(a.cm, a.sm, cell, cd.c, cd.s);
+  AddAngle(a.c2m, a.s2m, FastInterval(2.0) * cell, cd.c2, cd.s2);
+  AddAngle(a.cm, a.sm, mid, cd.cm, cd.sm);
+  AddAngle(a.c2m, a.s2m, FastInterval(2.0) * mid, cd.c2m, cd.s2m);
+  cd.hw = (pi / FastInterval(n)).upper();
+  return cd;
+}
+
+/// The cell (level, k): from the table, or computed into `local`. @pre an UpwardScope is alive.
+const CellData& CellAt(const std::vector<CellData>& table, int level, long long k, CellData& local) {
+  if (level < kTableLevels) return table[TableIndex(level, k)];
+  local = DeepCell(table, level, k);
+  return local;
+}
+
 template <typename T>
 T EvalTrig(const Trig<T>& t, const T& c, const T& s, const T& c2, const T& s2) {
   return t.beta0 + t.b1 * c + t.b2 * s + t.beta3 * c2 + t.beta4 * s2;
@@ -264,18 +322,21 @@ struct FastCell {
   bool refinable;
 };
 
-Interval CellLambda(int level, long long k) {
-  const long long n = static_cast<long long>(kCells0) << level;
-  const Interval pi = bounds::Pi();
-  const Interval a = pi * bounds::Exact(2 * k, n), b = pi * bounds::Exact(2 * (k + 1), n);
+/// The cell [2 pi k / N, 2 pi (k + 1) / N], N = kCells0 2^level (a power of two, so 2k / N is
+/// exact in double). @pre an UpwardScope is alive.
+Interval CellLambda(const FastInterval& pi, int level, long long k) {
+  const double n = std::ldexp(static_cast<double>(kCells0), level);
+  const FastInterval a = pi * FastInterval(static_cast<double>(2 * k) / n);
+  const FastInterval b = pi * FastInterval(static_cast<double>(2 * (k + 1)) / n);
   return Interval(a.lower(), b.upper());
 }
 
 }  // namespace
 
-LambdaCover EndiProblem::EncloseCover(const IVec& box) const { return CoverImpl(box, nullptr); }
+LambdaCover EndiProblem::EncloseCover(const IVec& box) const { return CoverImpl(box, nullptr, true); }
 
-LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, long long>>* kept_out) const {
+LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, long long>>* kept_out,
+                                   bool want_cells) const {
   if (box.size() != endi::kNumStates)
     throw std::invalid_argument("endi: box of dimension " + std::to_string(box.size()) + ", expected 5");
   LambdaCover out;
@@ -288,7 +349,9 @@ LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, l
   const std::vector<CellData>& table = CellTable();
   // Candidate minimiser at the box midpoint; its cos/sin enclosed before the upward scope.
   endi::State<double> xm;
-  for (int i = 0; i < endi::kNumStates; ++i) xm[i] = bounds::Mid(box[i]);
+  // Any point of the box will do (it is a candidate, not a bound); no rounding-mode switch.
+  for (int i = 0; i < endi::kNumStates; ++i)
+    xm[i] = std::clamp(0.5 * box[i].lower() + 0.5 * box[i].upper(), box[i].lower(), box[i].upper());
   const EndiMinimum mm = MinimizeEndiG(xm, false);
   const double lstar = mm.minimizers.empty() ? 0.0 : mm.minimizers.front();
   const Interval cstar_i = cos(Interval(lstar)), sstar_i = sin(Interval(lstar));
@@ -322,13 +385,7 @@ LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, l
 
     const auto evaluate = [&](int level, long long idx) {
       CellData local;
-      const CellData* cd;
-      if (level < kTableLevels) {
-        cd = &table[TableIndex(level, idx)];
-      } else {
-        local = MakeCell(level, idx);
-        cd = &local;
-      }
+      const CellData* cd = &CellAt(table, level, idx, local);
       const FastInterval gn = EvalTrig(t, FI(cd->c), FI(cd->s), FI(cd->c2), FI(cd->s2));
       if (gn.lower() > ub) return FastCell{level, idx, gn.lower(), false};
       const FastInterval gm = EvalTrig(t, FI(cd->cm), FI(cd->sm), FI(cd->c2m), FI(cd->s2m));
@@ -364,13 +421,7 @@ LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, l
       for (FastCell& c : done) {
         if (c.lb > ub) continue;
         CellData local;
-        const CellData* cd;
-        if (c.level < kTableLevels) {
-          cd = &table[TableIndex(c.level, c.k)];
-        } else {
-          local = MakeCell(c.level, c.k);
-          cd = &local;
-        }
+        const CellData* cd = &CellAt(table, c.level, c.k, local);
         const FastInterval gm = EvalTrig(tm, FI(cd->cm), FI(cd->sm), FI(cd->c2m), FI(cd->s2m));
         const FastInterval dl = EvalTrigD(tm, FI(cd->c), FI(cd->s), FI(cd->c2), FI(cd->s2));
         const FastInterval lbc = gm + centered_x(FI(cd->c), FI(cd->s)) + dl * FastInterval(-cd->hw, cd->hw, true);
@@ -397,17 +448,34 @@ LambdaCover EndiProblem::CoverImpl(const IVec& box, std::vector<std::pair<int, l
   std::sort(kept.begin(), kept.end(), [](const auto& p, const auto& q) {
     return std::ldexp(static_cast<double>(p.second), -p.first) < std::ldexp(static_cast<double>(q.second), -q.first);
   });
-  for (const auto& [level, idx] : kept) out.cells.push_back(CellLambda(level, idx));
+  if (want_cells) {
+    bounds::UpwardScope scope;
+    const Interval pi_i = bounds::Pi();
+    const FastInterval pi(pi_i.lower(), pi_i.upper(), true);
+    out.cells.reserve(kept.size());
+    for (const auto& [level, idx] : kept) out.cells.push_back(CellLambda(pi, level, idx));
+  }
   if (kept_out != nullptr) *kept_out = kept;
   out.L = Interval(lo, ub);
   return out;
 }
 
-Interval EndiProblem::EncloseL(const IVec& box) const { return EncloseCover(box).L; }
+std::array<std::array<double, 2>, 8> EndiLambdaCellForTest(int level, long long k) {
+  const std::vector<CellData>& table = CellTable();
+  bounds::UpwardScope scope;
+  CellData local;
+  const CellData& cd = CellAt(table, level, k, local);
+  const double* parts[8] = {cd.c, cd.s, cd.c2, cd.s2, cd.cm, cd.sm, cd.c2m, cd.s2m};
+  std::array<std::array<double, 2>, 8> out;
+  for (int i = 0; i < 8; ++i) out[i] = {parts[i][0], parts[i][1]};
+  return out;
+}
+
+Interval EndiProblem::EncloseL(const IVec& box) const { return CoverImpl(box, nullptr, false).L; }
 
 std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
   std::vector<std::pair<int, long long>> kept;
-  const LambdaCover cover = CoverImpl(box, &kept);
+  const LambdaCover cover = CoverImpl(box, &kept, true);
   std::vector<IVec> out;
   if (bounds::IsEmpty(cover.L)) return out;
   const std::vector<CellData>& table = CellTable();
@@ -417,7 +485,8 @@ std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
     endi::State<FastInterval> X;
     for (int i = 0; i < 5; ++i) X[i] = bounds::ToFast(box[i]);
     for (const auto& [level, idx] : kept) {
-      const CellData cd = level < kTableLevels ? table[TableIndex(level, idx)] : MakeCell(level, idx);
+      CellData local;
+      const CellData& cd = CellAt(table, level, idx, local);
       const auto g = endi::GradXG(X, FI(cd.c), FI(cd.s));
       std::array<double, 10> r;
       for (int i = 0; i < 5; ++i) { r[2 * i] = g[i].lower(); r[2 * i + 1] = g[i].upper(); }
@@ -446,7 +515,7 @@ std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
 
 Interval EndiProblem::EncloseDini(const IVec& box, const IVec& ubox) const {
   std::vector<std::pair<int, long long>> kept;
-  const LambdaCover cover = CoverImpl(box, &kept);
+  const LambdaCover cover = CoverImpl(box, &kept, false);
   if (bounds::IsEmpty(cover.L) || kept.empty() || ubox.size() != 2) return Interval::empty();
   const std::vector<CellData>& table = CellTable();
   double lo = kInf, hi = -kInf;
@@ -456,7 +525,8 @@ Interval EndiProblem::EncloseDini(const IVec& box, const IVec& ubox) const {
     for (int i = 0; i < 5; ++i) X[i] = bounds::ToFast(box[i]);
     const auto f = endi::Dynamics<FastInterval>(X, {bounds::ToFast(ubox[0]), bounds::ToFast(ubox[1])});
     for (const auto& [level, idx] : kept) {
-      const CellData cd = level < kTableLevels ? table[TableIndex(level, idx)] : MakeCell(level, idx);
+      CellData local;
+      const CellData& cd = CellAt(table, level, idx, local);
       const auto g = endi::GradXG(X, FI(cd.c), FI(cd.s));
       FastInterval d(0.0);
       for (int i = 0; i < 5; ++i) d += g[i] * f[i];

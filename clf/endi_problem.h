@@ -23,6 +23,7 @@
 /// lambda, an upper bound at the double minimiser of the box midpoint and at cell midpoints, and
 /// pruning of cells whose lower bound exceeds the best upper bound.
 
+#include <array>
 #include <vector>
 
 #include "clf/endi.h"
@@ -42,6 +43,11 @@ struct EndiMinimum {
 ///        rel_tol * (1 + |L|).
 EndiMinimum MinimizeEndiG(const endi::State<double>& x, bool all, double rel_tol = 1e-9,
                           int representatives = 16);
+
+/// For tests: the enclosures (lo, hi pairs) that the interval cover uses for the lambda cell
+/// [2 pi k / N, 2 pi (k + 1) / N], N = 16 2^level: cos, sin, cos 2l, sin 2l over the cell, then the
+/// same at its midpoint (8 pairs). Deep levels (>= 10) are derived from tabulated cells.
+std::array<std::array<double, 2>, 8> EndiLambdaCellForTest(int level, long long k);
 
 /// The ENDI problem. Thread-safe for concurrent const calls.
 class EndiProblem : public MinTypeProblem {
@@ -88,8 +94,10 @@ class EndiProblem : public MinTypeProblem {
   bounds::Interval EncloseDGDLambda(const bounds::IVec& box, const bounds::Interval& lambda) const override;
 
  private:
-  /// EncloseCover, also returning the surviving cells as (level, index) of the dyadic tree.
-  LambdaCover CoverImpl(const bounds::IVec& box, std::vector<std::pair<int, long long>>* kept) const;
+  /// EncloseCover, also returning the surviving cells as (level, index) of the dyadic tree;
+  /// `want_cells` false leaves LambdaCover::cells empty (EncloseL needs only the value).
+  LambdaCover CoverImpl(const bounds::IVec& box, std::vector<std::pair<int, long long>>* kept,
+                        bool want_cells) const;
   std::vector<bounds::Interval> input_box_{bounds::Interval(-1.0, 1.0), bounds::Interval(-1.0, 1.0)};
 };
 

@@ -168,6 +168,54 @@ TEST(EndiTest, EnclosuresContainDoubleValuesOnTenThousandRandomBoxes) {
   EXPECT_LT(bounds::Width(L0), 1e-10);
 }
 
+// The cells below the table (levels >= 10) come from the addition theorems, not from the C
+// library: their enclosures must contain long-double cos and sin at points across every cell
+// and at its midpoint, and stay as tight as a direct evaluation (width a few ulps beyond the
+// variation of cos over the cell).
+TEST(EndiTest, DeepLambdaCellsContainLongDoubleReferences) {
+  std::mt19937_64 rng(21);
+  int cells = 0, failures = 0;
+  for (int level : {9, 10, 11, 14, 18, 22}) {
+    const long long n = 16LL << level;
+    std::uniform_int_distribution<long long> pick(0, n - 1);
+    for (int trial = 0; trial < 300; ++trial) {
+      const long long k = trial < 2 ? (trial == 0 ? 0 : n - 1) : pick(rng);
+      const auto e = EndiLambdaCellForTest(level, k);
+      const long double pi = 3.141592653589793238462643383279502884L;
+      const long double a = 2 * pi * k / n, b = 2 * pi * (k + 1) / n;
+      const auto inside = [&](int part, long double v) {
+        const long double slack = 1e-18L;
+        if (!(e[part][0] <= v + slack && v - slack <= e[part][1])) {
+          if (++failures <= 5)
+            ADD_FAILURE() << "level " << level << " cell " << k << " part " << part << ": "
+                          << static_cast<double>(v) << " outside [" << e[part][0] << ", " << e[part][1] << "]";
+        }
+      };
+      for (int j = 0; j <= 16; ++j) {
+        const long double l = a + (b - a) * j / 16;
+        inside(0, std::cos(l));
+        inside(1, std::sin(l));
+        inside(2, std::cos(2 * l));
+        inside(3, std::sin(2 * l));
+      }
+      const long double m = (a + b) / 2;
+      inside(4, std::cos(m));
+      inside(5, std::sin(m));
+      inside(6, std::cos(2 * m));
+      inside(7, std::sin(2 * m));
+      // Tight: the midpoint enclosures a few dozen ulps wide (up to 3e-14 below the table), the
+      // cell enclosures no wider than the variation over the cell (cos and sin are 1-Lipschitz,
+      // 2l is 2-Lipschitz) plus a second-order term.
+      for (int part = 4; part < 8; ++part) EXPECT_LT(e[part][1] - e[part][0], 1e-13) << level << " " << k;
+      const double w = static_cast<double>(b - a);
+      for (int part = 0; part < 4; ++part) EXPECT_LT(e[part][1] - e[part][0], 2 * w * (1 + w) + 1e-13) << level << " " << k;
+      ++cells;
+    }
+  }
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(cells, 1800);
+}
+
 TEST(EndiTest, GenericMinTypeCoverAgreesWithFastCover) {
   const EndiProblem p;
   std::mt19937_64 rng(8);
