@@ -1,6 +1,7 @@
 // In-process fuzz smoke test (CI): replays the libFuzzer corpus of fuzz/corpus through the same
 // body as the fuzzer (fuzz/fuzz_one.h), then a few thousand deterministic mutations of it, and
-// mutations of the example problem files through the YAML loader. Every input must either be
+// mutations of the example problem files through the YAML loader, and replays fuzz/corpus_problem
+// through the problem-file fuzzer's body. Every input must either be
 // accepted or rejected with bounds::InputError; anything else (another exception, a crash, a
 // failed soundness check inside FuzzOneExpression) fails the test.
 #include <gtest/gtest.h>
@@ -23,9 +24,9 @@ std::string ReadFile(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-std::vector<std::string> Corpus() {
+std::vector<std::string> Corpus(const char* dir = "/fuzz/corpus") {
   std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(FBV_SOURCE_DIR) + "/fuzz/corpus"))
+  for (const auto& e : std::filesystem::directory_iterator(std::string(FBV_SOURCE_DIR) + dir))
     if (e.is_regular_file()) out.push_back(ReadFile(e.path()));
   return out;
 }
@@ -101,6 +102,17 @@ TEST(ExpressionFuzzSmokeTest, MutatedProblemFilesFailWithInputErrors) {
   }
   EXPECT_GT(loaded, 0);
   EXPECT_LT(loaded, 300);
+}
+
+TEST(ProblemFileFuzzSmokeTest, CorpusReplaysCleanly) {
+  // The body of fuzz/problem_file_fuzzer.cc: every file is rejected with InputError or accepted
+  // with its double values inside its enclosures (FuzzOneProblemFile aborts otherwise).
+  const std::vector<std::string> corpus = Corpus("/fuzz/corpus_problem");
+  ASSERT_GE(corpus.size(), 8u);
+  int accepted = 0;
+  for (const std::string& input : corpus) accepted += FuzzOneProblemFile(input) ? 1 : 0;
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, static_cast<int>(corpus.size()));
 }
 
 }  // namespace
