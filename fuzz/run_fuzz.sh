@@ -8,7 +8,7 @@
 #
 # Environment: FUZZ_OUT (default /tmp/fbv_fuzz) holds the binaries, the scratch corpora, the
 # logs and any crash-*/timeout-* reproducers; FUZZ_JOBS (default 1) parallel fuzzing jobs per
-# harness (the machine is shared: keep it at 1 or 2).
+# harness (the machine is shared: keep it at 1 or 2); FUZZ_NICE (default 19) the nice level.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -62,7 +62,7 @@ run() {  # name corpus_dir extra-args...
   # Plain mesh names in problem files are looked up in the working directory.
   cp examples/pwa2d_mesh.txt examples/pwa3d_mesh.txt "$OUT"/
   echo "running $name for ${SECONDS_PER}s (log: $OUT/$name.log)"
-  (cd "$OUT" && nice -n 19 "./$name" -max_total_time="$SECONDS_PER" -timeout=60 -rss_limit_mb=4096 \
+  (cd "$OUT" && nice -n "${FUZZ_NICE:-19}" "./$name" -max_total_time="$SECONDS_PER" -timeout=60 -rss_limit_mb=4096 \
      -jobs="$JOBS" -workers="$JOBS" -print_final_stats=1 -artifact_prefix="$OUT/" "$@" "$work" \
      > "$OUT/$name.log" 2>&1) || echo "$name stopped with status $? (see $OUT/$name.log and $OUT/crash-*)"
   echo "merging new inputs into $corpus"

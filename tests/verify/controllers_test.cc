@@ -9,14 +9,11 @@
 #include "clf/registry.h"
 #include "verify/controllers.h"
 
-#ifndef FBV_CROSS_STATES
-#define FBV_CROSS_STATES 30  // 1000 in controllers_slow_test
-#endif
-
 namespace fbv::verify {
 namespace {
 
-constexpr int kStates = FBV_CROSS_STATES;
+/// Random states per cross-check (the issue asks for at least 1,000).
+constexpr int kStates = 1000;
 
 Vec RandomInBall(std::mt19937_64& rng, int n, double R) {
   std::normal_distribution<double> normal;
@@ -71,7 +68,7 @@ TEST(ControllersTest, EndiObcReductionIsNoWorseThanA41x41Grid) {
 TEST(ControllersTest, BangBangMatchesIpoptForTheLinearInputProblem) {
   const auto p = clf::MakeProblem("endi");
   std::mt19937_64 rng(13);
-  for (int i = 0; i < 10 * kStates; ++i) {
+  for (int i = 0; i < kStates; ++i) {
     const Vec x = RandomInBall(rng, 5, 2.0);
     const Vec g = RandomInBall(rng, 5, 3.0);
     double vs = 0, vg = 0;

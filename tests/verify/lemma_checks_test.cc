@@ -1,7 +1,6 @@
 // Regression tests on the decay inequalities of theory.md section 4.
-//  - Provable rows: 0 violations on sampled states for E1-E5 and ENDI, wherever their
-//    configuration-level hypotheses hold (10,000 states with FBV_LONG_TESTS=1 or in
-//    lemma_checks_slow_test; 1,500 here to keep the default suite short).
+//  - Provable rows: 0 violations on 10,000 sampled states for E1-E5 and ENDI (100,000 with
+//    FBV_LONG_TESTS=1), wherever their configuration-level hypotheses hold.
 //  - The seed's statements that theory.md section 5 shows wrong are pinned by concrete failing
 //    instances (E12's negative combined qbar, P1's empty DiA set, P3 failing in E3).
 #include <gtest/gtest.h>
@@ -16,11 +15,7 @@
 namespace fbv::verify {
 namespace {
 
-#ifndef FBV_LEMMA_SAMPLES
-#define FBV_LEMMA_SAMPLES 1500
-#endif
-
-int Samples() { return std::getenv("FBV_LONG_TESTS") ? 10000 : FBV_LEMMA_SAMPLES; }
+int Samples() { return std::getenv("FBV_LONG_TESTS") ? 100000 : 10000; }
 
 struct Config {
   const char* problem;
