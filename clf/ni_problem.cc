@@ -78,24 +78,23 @@ IVec NiProblem::GradientOver(const IVec& box) const {
   return g;
 }
 
-std::unique_ptr<bounds::Problem> MakeNiProblem() {
+namespace {
+bounds::ProblemDefaults NiDefaults(double S, double delta) {
   bounds::ProblemDefaults d;
-  d.S = 1.1445523142259597;
+  d.S = S;
   d.s = 0.4;
-  d.delta = 0.25;
+  d.delta = delta;
   d.r = 0.1;
   d.alpha = 0.1;
-  return std::make_unique<NiProblem>("ni", d);
+  return d;
+}
+}  // namespace
+
+std::unique_ptr<bounds::Problem> MakeNiProblem() {
+  return std::make_unique<NiProblem>("ni", NiDefaults(1.1445523142259597, 0.25));
 }
 
-std::unique_ptr<bounds::Problem> MakeE5Problem() {
-  bounds::ProblemDefaults d;
-  d.S = 1.0;
-  d.s = 0.4;
-  d.delta = 0.1;
-  d.r = 0.1;
-  d.alpha = 0.1;
-  return std::make_unique<NiProblem>("e5", d);
-}
+/// E5 of theory.md section 8: the NI with the section's defaults (S = 1, delta = 0.1).
+std::unique_ptr<bounds::Problem> MakeE5Problem() { return std::make_unique<NiProblem>("e5", NiDefaults(1.0, 0.1)); }
 
 }  // namespace fbv::clf

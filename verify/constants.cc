@@ -6,26 +6,11 @@
 #include <random>
 
 #include "verify/controllers.h"
+#include "verify/sampling.h"
 
 namespace fbv::verify {
 
 namespace {
-
-Vec RandomUnit(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> normal;
-  Vec g(n);
-  do {
-    for (int i = 0; i < n; ++i) g[i] = normal(rng);
-  } while (g.norm() == 0);
-  return g.normalized();
-}
-
-/// Uniform in the ball of radius R (or in the annulus lo <= |x| <= R when lo > 0).
-Vec RandomInAnnulus(std::mt19937_64& rng, int n, double lo, double R) {
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const double a = std::pow(lo, n), b = std::pow(R, n);
-  return std::pow(a + (b - a) * uniform(rng), 1.0 / n) * RandomUnit(rng, n);
-}
 
 Vec RandomInput(const bounds::Problem& problem, std::mt19937_64& rng, bool vertex) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

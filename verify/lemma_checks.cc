@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "verify/sampling.h"
 #include "verify/simulate.h"
 
 namespace fbv::verify {
@@ -45,15 +46,6 @@ std::string Cond(const std::string& text, double lhs, double rhs, bool* all) {
   os.precision(6);
   os << text << ": " << lhs << " <= " << rhs << (ok ? " (holds)" : " (FAILS)") << "; ";
   return os.str();
-}
-
-Vec RandomUnit(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> normal;
-  Vec g(n);
-  do {
-    for (int i = 0; i < n; ++i) g[i] = normal(rng);
-  } while (g.norm() == 0);
-  return g.normalized();
 }
 
 }  // namespace
@@ -339,7 +331,6 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
 
   // ---- Sampling. ----
   std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double lo = k.sstar, hi = k.Sstar;
   const auto sample_noise = [&](int i) {
     return std::pair{Vec(ebar * NoiseSample(n, opt.seed, i, 0, 0, false)),
@@ -372,8 +363,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
   for (int i = 0; i < n_random; ++i) {
     Vec x;
     if (i % 2 == 0) {
-      const double a = std::pow(lo, n), b = std::pow(hi, n);
-      x = std::pow(a + (b - a) * uniform(rng), 1.0 / n) * RandomUnit(rng, n);
+      x = RandomInAnnulus(rng, n, lo, hi);
     } else {
       x = radii[(i / 2) % 4] * RandomUnit(rng, n);
     }
