@@ -1,6 +1,7 @@
 // Timing of the main job (never a gate): ENDI at the paper's S, ENDI --find-S, boxes per second.
 //   build-*/bin/certify_bench --benchmark_filter=Paper
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include "bounds/branch_and_bound.h"
 #include "bounds/certify.h"
@@ -11,6 +12,8 @@ namespace {
 
 using namespace fbv;
 
+/// Time to the verdict of `bounds-check --method obc --problem endi` (the paper's S; REFUTED by
+/// a re-checked counterexample): counter "seconds" is the wall time of one certification.
 void BM_CertifyEndiAtPapersS(benchmark::State& state) {
   auto p = clf::MakeProblem("endi");
   bounds::CertifyOptions o;  // the CLI defaults: method obc, budget 8 s, tol 1e-3
@@ -73,6 +76,34 @@ BENCHMARK(BM_BoxesPerSecondEndiLhat)
     ->Args({20000, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// Boxes per second of the branch and bound on ENDI with 1 and 2 worker threads (oneTBB limited
+/// by tbb::global_control), for the search the quantities run: sup L over the ball of radius S with
+/// the centred form (EncloseL and the Clarke-gradient hull of EncloseGradients per box).
+void BM_BoxesPerSecondEndiThreads(benchmark::State& state) {
+  auto p = clf::MakeProblem("endi");
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  bounds::Objective f;
+  f.enclose = [&p](const bounds::IVec& b) { return p->EncloseL(b); };
+  f.gradient = [&p](const bounds::IVec& b) {
+    const std::vector<bounds::IVec> gs = p->EncloseGradients(b);
+    bounds::IVec h = gs.empty() ? bounds::IVec() : gs[0];
+    for (std::size_t k = 1; k < gs.size(); ++k)
+      for (int i = 0; i < h.size(); ++i) h[i] = boost::numeric::hull(h[i], gs[k][i]);
+    return h;
+  };
+  bounds::BnbOptions o;
+  o.max_boxes = 20000;
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.max_seconds = 60.0;
+  o.parallel = state.range(0) > 1;
+  long boxes = 0;
+  for (auto _ : state) boxes += bounds::Maximize(f, bounds::Region::Ball(5, p->defaults().S), o).boxes_processed;
+  state.SetItemsProcessed(boxes);
+  state.counters["threads"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_BoxesPerSecondEndiThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The worst case for the reporter's overhead: a search whose boxes cost almost nothing
 /// (sup of a 2-D quadratic), so the per-round progress update is the largest share.

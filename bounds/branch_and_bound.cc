@@ -134,9 +134,11 @@ Evaluated EvaluateBox(const Objective& f, const Region& region, const IVec& X, b
   double upper = kInf;
   if (IsEmpty(natural)) e.nan = true;
   else upper = natural.upper();
+  std::optional<Interval> fc_memo;  // f at the centre, reused for the point value
   if (mean_value && f.gradient) {
     const IVec G = f.gradient(X);
     const Interval fc = at_point(c);
+    fc_memo = fc;
     bool ok = G.size() == d && IsFinite(fc);
     for (int i = 0; ok && i < d; ++i) ok = IsFinite(G[i]);
     if (ok) {
@@ -152,13 +154,35 @@ Evaluated EvaluateBox(const Objective& f, const Region& region, const IVec& X, b
     }
   }
   e.node.upper = std::isnan(upper) ? kInf : upper;
-  if (auto p = ProjectIntoRegion(c, region)) {
-    const Interval v = at_point(*p);
+  const auto try_point = [&](const Vec& q, bool memo) {
+    auto p = ProjectIntoRegion(q, region);
+    if (!p) return;
+    const Interval v = memo && fc_memo && *p == c ? *fc_memo : at_point(*p);
     if (IsEmpty(v)) {
       e.nan = true;
-    } else {
+    } else if (!e.point || v.lower() > e.point_value.lower()) {
       e.point = std::move(p);
       e.point_value = v;
+    }
+  };
+  try_point(c, true);
+  // A box that meets the outer (inner) sphere: also the centre's direction on that sphere. The
+  // sup of a function increasing outward is on the sphere, where box centres never lie (ENDI's L
+  // at (0, 0, S, 0, 0), the inf of L on the inner sphere of an annulus).
+  if (region.kind != Region::Kind::kBox) {
+    const int k = region.ball_dims;
+    const double rc = c.head(k).norm();
+    const Interval q = SumSquares(X, k);
+    if (rc > 0.0 && q.upper() >= SquareOf(region.outer).lower() && rc != region.outer) {
+      Vec y = c;
+      y.head(k) *= region.outer / rc;
+      try_point(y, false);
+    }
+    if (rc > 0.0 && region.kind == Region::Kind::kAnnulus && region.inner > 0.0 &&
+        q.lower() <= SquareOf(region.inner).upper() && rc != region.inner) {
+      Vec y = c;
+      y.head(k) *= region.inner / rc;
+      try_point(y, false);
     }
   }
   return e;
@@ -336,7 +360,8 @@ BnbResult Maximize(const Objective& f, const Region& region, const BnbOptions& o
     std::vector<IVec> children;
     children.reserve(2 * batch);
     for (int b = 0; b < batch && !queue.empty(); ++b) {
-      Node n = queue.top();
+      // Moved out before pop: pop compares only `upper`, which a move leaves intact.
+      Node n = std::move(const_cast<Node&>(queue.top()));
       queue.pop();
       if (n.upper < lo) continue;
       const int w = WidestCoordinate(n.box);

@@ -260,9 +260,15 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   Quantities Q;
   const double t_start = Now();
+  // Per-quantity budgets: each search gets its share of the time still left, in proportion to
+  // the shares of the searches not yet run, so that time left over by a search that converged
+  // early goes to the later ones and no search can take the budget of those after it.
+  double pending = 0.15 + 0.2 + 0.08 + 0.08 + 0.05 + 0.05 + 0.08 + 0.1 + 0.25;
   const auto deadline_share = [&](double fraction) {
-    const double remaining = o.budget_seconds - (Now() - t_start);
-    return std::max(0.0, std::min(remaining, fraction * o.budget_seconds));
+    const double remaining = std::max(0.0, o.budget_seconds - (Now() - t_start));
+    const double share = pending > fraction ? remaining * fraction / pending : remaining;
+    pending = std::max(0.0, pending - fraction);
+    return share;
   };
   const auto phase = [&](const std::string& name, double t0) {
     Q.phase_seconds.emplace_back(name, Now() - t0);
@@ -317,9 +323,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
   Q.Sstar.note = "smallest R found with inf L > Lhat on the shell R <= |x| <= R + margin";
+  const double sstar_share = deadline_share(0.2);
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
-    const double phase_end = Now() + deadline_share(0.2);
+    const double phase_end = Now() + sstar_share;
     const auto shell_above = [&](double R) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
       bo.threshold = tau;
@@ -355,9 +362,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
   Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
+  const double lhatstar_share = deadline_share(0.08);
   if (Q.Sstar.ok()) {
     const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi),
-                                 SearchOptions(o, deadline_share(0.08), "Lhatstar"));
+                                 SearchOptions(o, lhatstar_share, "Lhatstar"));
     Absorb(Q.Lhatstar, r);
     Q.Lhatstar.enclosure = r.enclosure;
     Q.Lhatstar.witness = r.witness;
@@ -369,6 +377,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.LipL = MakeQuantity("LipL", RigorousSide::kUpper);
   Q.LipL.note = "sup over |x| <= Rc of |grad_x G| over the pieces that can be active (Clarke)";
+  const double lipl_share = deadline_share(0.08);
   if (have_Rc) {
     Objective f;
     f.enclose = [&p](const IVec& b) {
@@ -384,7 +393,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       }
       return HullOf(lo, hi);
     };
-    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, deadline_share(0.08), "LipL"));
+    const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, lipl_share, "LipL"));
     Absorb(Q.LipL, r);
     Q.LipL.enclosure = r.enclosure;
     Q.LipL.witness = r.witness;
@@ -395,13 +404,32 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.Lipf = MakeQuantity("Lipf", RigorousSide::kUpper);
   Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
+  const double lipf_share = deadline_share(0.05);
   if (have_Rc) {
+    // When the interval Jacobian over the whole ball does not change between all of U and the
+    // centre of U, df/dx does not depend on u (ENDI, E1-E4): bisecting U would only multiply the
+    // boxes. The search then runs over the ball alone with U kept whole in every evaluation
+    // (rigorous in either case; only the choice of the bisected coordinates depends on this test).
+    const IVec Ub = InputBox(p);
+    IVec Uc(p.m());
+    for (int j = 0; j < p.m(); ++j) Uc[j] = Interval(Mid(Ub[j]));
+    const IVec ball = Region::Ball(n, Q.Rc).box;
+    const IMat Jall = p.JacobianFx(ball, Ub), Jmid = p.JacobianFx(ball, Uc);
+    bool u_free = Jall.rows() == Jmid.rows() && Jall.cols() == Jmid.cols();
+    for (int i = 0; u_free && i < Jall.rows(); ++i)
+      for (int j = 0; u_free && j < Jall.cols(); ++j)
+        u_free = Jall(i, j).lower() == Jmid(i, j).lower() && Jall(i, j).upper() == Jmid(i, j).upper();
     Objective f;
-    f.enclose = [&p, n](const IVec& b) {
-      return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
-    };
-    const BnbResult r =
-        Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05), "Lipf"));
+    if (u_free) {
+      f.enclose = [&p, Ub](const IVec& b) { return SpectralNormBound(p.JacobianFx(b, Ub)); };
+      Q.Lipf.note += " (df/dx found independent of u: U kept whole, not bisected)";
+    } else {
+      f.enclose = [&p, n](const IVec& b) {
+        return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
+      };
+    }
+    const BnbResult r = Maximize(f, u_free ? Region::Ball(n, Q.Rc) : Region::Ball(n, Q.Rc, U),
+                                 SearchOptions(o, lipf_share, "Lipf"));
     Absorb(Q.Lipf, r);
     Q.Lipf.enclosure = r.enclosure;
     Q.Lipf.witness = r.witness;
@@ -412,6 +440,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.Mtilde = MakeQuantity("Mtilde", RigorousSide::kUpper);
   Q.Mtilde.note = "sup over |x| <= Rc, u in U of |f(x, u)|";
+  const double mtilde_share = deadline_share(0.05);
   if (have_Rc) {
     Objective f;
     f.enclose = [&p, n](const IVec& b) {
@@ -421,7 +450,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       return sqrt(q);
     };
     const BnbResult r =
-        Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, deadline_share(0.05), "Mtilde"));
+        Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, mtilde_share, "Mtilde"));
     Absorb(Q.Mtilde, r);
     Q.Mtilde.enclosure = r.enclosure;
     Q.Mtilde.witness = r.witness;
@@ -439,9 +468,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.lhat = MakeQuantity("lhat", RigorousSide::kLower);
   Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
+  const double lhat_share = deadline_share(0.08);
   if (have_Rc && Q.shat.enclosure.lower() > 0.0 && Q.shat.enclosure.lower() < Q.Rc) {
     const BnbResult r = Minimize(Lobj, Region::Annulus(n, Q.shat.enclosure.lower(), Q.Rc),
-                                 SearchOptions(o, deadline_share(0.08), "lhat"));
+                                 SearchOptions(o, lhat_share, "lhat"));
     Absorb(Q.lhat, r);
     Q.lhat.enclosure = r.enclosure;
     Q.lhat.witness = r.witness;
@@ -452,9 +482,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   t0 = Now();
   Q.sstar = MakeQuantity("sstar", RigorousSide::kLower);
   Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
+  const double sstar_share2 = deadline_share(0.1);
   if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
     const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
-    const double phase_end = Now() + deadline_share(0.1);
+    const double phase_end = Now() + sstar_share2;
     const auto ball_below = [&](double rho) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "sstar");
       bo.threshold = tau;
@@ -484,10 +515,11 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.wbar.note =
       "inf of w(x) = -min_u D_{f(x,u)} L(x) over sstar.lo/2 <= |x| <= Rc (E1); lower end from "
       "inputs chosen per box, upper end from the enclosure over all of U";
+  const double wbar_share = deadline_share(0.25);
   if (have_Rc && Q.sstar.ok()) {
     const double inner = (Interval(Q.sstar.enclosure.lower()) / Interval(2.0)).lower();
     const Region annulus = Region::Annulus(n, inner, Q.Rc);
-    const double phase_end = Now() + deadline_share(0.25);
+    const double phase_end = Now() + wbar_share;
     // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
     std::mt19937_64 gen(kWbarSamplingSeed);
     std::normal_distribution<double> n01;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/SVD>
@@ -39,9 +40,17 @@ QuantityOptions SeedExampleOptions(double tol) {
   return ::testing::AssertionSuccess();
 }
 
+void Print(const Quantities& q) {
+  for (const Quantity* x : q.All())
+    std::printf("%-9s [%.10g, %.10g] %ld boxes %.3f s %s\n", x->name.c_str(), x->enclosure.lower(),
+                x->enclosure.upper(), x->boxes, x->seconds, x->stop.c_str());
+  std::printf("Rc %.10g\n", q.Rc);
+}
+
 TEST(CheckSlowQuantitiesTest, BuiltinE4MatchesTheorySection8) {
   auto p = clf::MakeProblem("e4");
   const Quantities q = ComputeQuantities(*p, SeedExampleOptions(1e-7));
+  Print(q);
   EXPECT_TRUE(SafeAndTight(q.Lhat, 1, 1e-6));
   EXPECT_TRUE(SafeAndTight(q.Sstar, 1, 1e-6));
   EXPECT_TRUE(SafeAndTight(q.Lhatstar, 1, 1e-5));
@@ -59,6 +68,7 @@ TEST(CheckSlowQuantitiesTest, BuiltinE5MatchesTheorySection8) {
   auto p = clf::MakeProblem("e5");
   QuantityOptions o = SeedExampleOptions(1e-6);
   const Quantities q = ComputeQuantities(*p, o);
+  Print(q);
   EXPECT_TRUE(SafeAndTight(q.Lhat, 2, 1e-5));
   EXPECT_TRUE(SafeAndTight(q.Sstar, 2.288245611, 1e-5));
   EXPECT_TRUE(SafeAndTight(q.Lhatstar, 10.47213595, 1e-4));
@@ -84,6 +94,7 @@ TEST(CheckSlowQuantitiesTest, EndiLhatAndLipfAtThePapersS) {
   o.tol = 1e-4;
   o.budget_seconds = 300.0;
   const Quantities q = ComputeQuantities(*p, o);
+  Print(q);
   const double four_S2 = 4 * S * S;
   ASSERT_TRUE(q.Lhat.ok());
   EXPECT_LE(q.Lhat.enclosure.lower(), four_S2);
