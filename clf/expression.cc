@@ -562,6 +562,16 @@ Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs,
     ins.a = slot[n.a];
     ins.b = n.b >= 0 ? slot[n.b] : 0;
     ins.power = n.power;
+    if (n.op == OpCode::kDiv && nodes_[n.b].kind == Node::kConst) {
+      // Division by 2^k with 2^-k normal: kExecDivPow2 (see there).
+      int e = 0;
+      const double m = std::frexp(constants_[nodes_[n.b].index].nearest, &e);  // 2^k = 0.5 * 2^e
+      const int pow2 = e - 1;
+      if (m == 0.5 && -pow2 >= -1022 && -pow2 <= 1023) {
+        ins.exec = kExecDivPow2;
+        ins.other = 1023 - pow2;
+      }
+    }
     slot[k] = first + static_cast<std::int32_t>(p.code_.size());
     p.code_.push_back(ins);
     emitted[k] = true;

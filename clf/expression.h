@@ -22,6 +22,7 @@
 /// numbered slots, interpreted by the template Program::Eval for every scalar type (double,
 /// Interval, FastInterval, and the forward-mode dual numbers of bounds/dual.h).
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -87,6 +88,11 @@ const char* OpName(OpCode op);
 ///    a small factor of compiled code (bench/expression_bench.cc).
 /// The later instructions of a pair or triple are never dispatched on their own; all of them are
 /// on the same side of Program::num_early().
+///  - kExecDivPow2: a kDiv by a constant 2^k whose reciprocal 2^-k is a normal double (double
+///    only): x * 2^-k, which is x / 2^k bit for bit in every rounding mode (both round the same
+///    real number) without the long latency of a division; `other` holds the biased exponent of
+///    2^-k (Compile sets it).
+inline constexpr std::uint8_t kExecDivPow2 = 17;
 inline constexpr std::uint8_t kExecSinCos = 32;
 inline constexpr std::uint8_t kExecPair = 33;
 inline constexpr std::uint8_t kExecChain3 = kExecPair + 48;
@@ -433,7 +439,7 @@ void Program::Run(const T* /*in*/, T* out, T* s, std::size_t first) const {
       static const void* const kTable[kExecChain3 + 100] = {
           &&op_add, &&op_sub, &&op_mul, &&op_div, &&op_neg, &&op_pow, &&op_sin, &&op_cos, &&op_tan,
           &&op_exp, &&op_log, &&op_sqrt, &&op_abs, &&op_atan, &&op_tanh, &&op_min, &&op_max,
-          &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad,
+          &&op_divpow2, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad, &&bad,
           &&bad, &&bad, &&op_sincos,
 #define FBV_L4(F, I) &&pair_##F##_##I##_0, &&pair_##F##_##I##_1, &&pair_##F##_##I##_2, &&pair_##F##_##I##_3,
 #define FBV_L16(F) FBV_L4(F, 0) FBV_L4(F, 1) FBV_L4(F, 2) FBV_L4(F, 3)
@@ -477,6 +483,7 @@ void Program::Run(const T* /*in*/, T* out, T* s, std::size_t first) const {
       FBV_OP(op_tanh, tanh(a))
       FBV_OP(op_min, expression_detail::Min(a, s[ip->b]))
       FBV_OP(op_max, expression_detail::Max(a, s[ip->b]))
+      FBV_OP(op_divpow2, a * std::bit_cast<double>(static_cast<std::uint64_t>(ip->other) << 52))
 #undef FBV_OP
     op_sincos:
       expression_detail::SinCos(s[ip->a], r[i], r[i + 1]);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
+#include <cfenv>
 #include <cmath>
 #include <random>
 #include <regex>
@@ -518,6 +519,28 @@ TEST(ExpressionCompiledFormTest, FusedInstructionsAreEmittedForChains) {
   for (const Instruction& ins : p.code()) fused += ins.exec >= kExecPair;
   EXPECT_GT(fused, 0);
   EXPECT_EQ(p.Eval(std::vector<double>{1.5})[0], std::pow((1.5 * 1.5 + 1.5) * 1.5 - 1.5, 2) + 1.5);
+}
+
+TEST(ExpressionCompiledFormTest, DivisionByAPowerOfTwoIsBitForBitDivision) {
+  ExpressionCompiler c;
+  c.DeclareInput("x", {});
+  const Program p = c.Compile({c.Parse("x/4", {}), c.Parse("x/0.5", {}), c.Parse("x/3", {}), c.Parse("x/-2", {})});
+  ASSERT_EQ(p.code().size(), 4u);
+  EXPECT_EQ(p.code()[0].exec, kExecDivPow2);
+  EXPECT_EQ(p.code()[1].exec, kExecDivPow2);
+  EXPECT_NE(p.code()[2].exec, kExecDivPow2);  // 1/3 is not a power of two
+  EXPECT_NE(p.code()[3].exec, kExecDivPow2);  // negative divisors keep the division
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  for (const int mode : {FE_TONEAREST, FE_UPWARD, FE_DOWNWARD, FE_TOWARDZERO}) {
+    std::fesetround(mode);
+    for (const double x : {1.0, -0.0, 3 * tiny, -5 * tiny, 0x1.fffffffffffffp-1021, 1e308, 1.7976931348623157e308,
+                           std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+      const std::vector<double> got = p.Eval(std::vector<double>{x});
+      ASSERT_TRUE(superinstructions::Same(got[0], x / 4.0) && superinstructions::Same(got[1], x / 0.5))
+          << x << " in rounding mode " << mode;
+    }
+  }
+  std::fesetround(FE_TONEAREST);
 }
 
 TEST(ExpressionCompiledFormTest, DoubleIsBitForBitTheReference) { superinstructions::ExpectSameAsReference<double>(false); }
