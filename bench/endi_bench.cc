@@ -65,6 +65,8 @@ void BM_EndiEncloseL_Box(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_EndiEncloseL_Box)->Arg(1)->Arg(10)->Arg(100);
+// Both cores, as the branch and bound uses them (items per second summed over the threads).
+BENCHMARK(BM_EndiEncloseL_Box)->Arg(1)->Arg(100)->Threads(2)->UseRealTime();
 
 void BM_EndiDecayAt_Double(benchmark::State& state) {
   const fbv::clf::EndiProblem p;
