@@ -9,6 +9,7 @@
 #include <random>
 
 #include "tests/bounds/test_problems.h"
+#include "tests/test_utilities/quantity_expectations.h"
 
 namespace fbv::bounds {
 namespace {
@@ -35,17 +36,7 @@ namespace {
                                        << q.enclosure.upper() << "] misses " << exact;
 }
 
-QuantityOptions SeedExampleOptions(double tol = 1e-8) {
-  QuantityOptions o;  // theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar
-  o.S = Interval(1.0);
-  o.s = Exact(2, 5);
-  o.ehat = Exact(1, 20);
-  o.qhat = Exact(1, 20);
-  o.margin = 0.0;
-  o.tol = tol;
-  o.budget_seconds = 60.0;
-  return o;
-}
+QuantityOptions SeedExampleOptions(double tol = 1e-8) { return test::SeedExampleOptions(tol, 60.0); }
 
 struct Expected {
   double Lhat, Sstar, Lhatstar, LipL, Lipf, lhat, sstar, wbar, Mtilde;

@@ -11,32 +11,13 @@
 #include "bounds/certify.h"
 #include "bounds/quantities.h"
 #include "clf/registry.h"
+#include "tests/test_utilities/quantity_expectations.h"
 
 namespace fbv::bounds {
 namespace {
 
-QuantityOptions SeedExampleOptions(double tol) {
-  QuantityOptions o;  // theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar
-  o.S = Interval(1.0);
-  o.s = Exact(2, 5);
-  o.ehat = Exact(1, 20);
-  o.qhat = Exact(1, 20);
-  o.margin = 0.0;
-  o.tol = tol;
-  o.budget_seconds = 60.0;
-  return o;
-}
-
-// The certificate's end is on the safe side of the exact value and within rel of it.
-::testing::AssertionResult SafeAndTight(const Quantity& q, double exact, double rel) {
-  if (!q.ok()) return ::testing::AssertionFailure() << q.name << " not finite (" << q.stop << ")";
-  const double v = q.rigorous();
-  const bool safe = q.side == RigorousSide::kUpper ? v >= exact : v <= exact;
-  if (!safe || std::abs(v - exact) > rel * std::abs(exact))
-    return ::testing::AssertionFailure() << q.name << " = [" << q.enclosure.lower() << ", "
-                                         << q.enclosure.upper() << "] vs exact " << exact;
-  return ::testing::AssertionSuccess();
-}
+QuantityOptions SeedExampleOptions(double tol) { return test::SeedExampleOptions(tol, 60.0); }
+using test::SafeAndTight;
 
 TEST(CheckQuantitiesTest, BuiltinE1ToE3MatchTheorySection8) {
   struct Row { const char* name; double Lhat, LipL, Lipf, lhat, sstar, wbar, Mtilde; };

@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// Shared by the quantity tests: the configuration of theory.md section 8 and a check that a
+/// certified end is safe and tight.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bounds/quantities.h"
+
+namespace fbv::bounds::test {
+
+/// theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar (margin 0).
+inline QuantityOptions SeedExampleOptions(double tol, double budget_seconds) {
+  QuantityOptions o;
+  o.S = Interval(1.0);
+  o.s = Exact(2, 5);
+  o.ehat = Exact(1, 20);
+  o.qhat = Exact(1, 20);
+  o.margin = 0.0;
+  o.tol = tol;
+  o.budget_seconds = budget_seconds;
+  return o;
+}
+
+/// The certificate's end is on the safe side of the exact value and within rel of it.
+inline ::testing::AssertionResult SafeAndTight(const Quantity& q, double exact, double rel) {
+  if (!q.ok()) return ::testing::AssertionFailure() << q.name << " not finite (" << q.stop << ")";
+  const double v = q.rigorous();
+  const bool safe = q.side == RigorousSide::kUpper ? v >= exact : v <= exact;
+  if (!safe || std::abs(v - exact) > rel * std::abs(exact))
+    return ::testing::AssertionFailure() << q.name << " = [" << q.enclosure.lower() << ", "
+                                         << q.enclosure.upper() << "] vs exact " << exact;
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace fbv::bounds::test
