@@ -53,6 +53,7 @@ void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8, double lip
                 x->enclosure.upper(), x->boxes, x->seconds, x->stop.c_str());
   EXPECT_TRUE(Tight(q.Lhat, e.Lhat));
   EXPECT_TRUE(Contains(q.Lhat, e.Lhat));
+  EXPECT_TRUE(Contains(q.Mtilde, e.Mtilde) || q.Mtilde.enclosure.lower() > e.Mtilde);
   EXPECT_TRUE(Tight(q.Sstar, e.Sstar));
   EXPECT_TRUE(Tight(q.Lhatstar, e.Lhatstar, sup_rel));
   EXPECT_TRUE(Tight(q.LipL, e.LipL, lip_rel));
