@@ -34,6 +34,27 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(FBV_MPFR REQUIRED IMPORTED_TARGET mpfr)  # PkgConfig::FBV_MPFR (prefix avoids CGAL's FindMPFR)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
+# libgccjit (Debian libgccjit-12-dev) for the native tier of the expression language
+# (clf/native_program.h): its header and library sit in GCC's private directories, found with
+# `gcc -print-file-name=`. The library is dlopen'ed at the first compilation, so nothing links
+# it. Without it the build is interpreter-only.
+find_program(FBV_GCC_DRIVER NAMES gcc-12 gcc)
+if(FBV_GCC_DRIVER)
+  execute_process(COMMAND ${FBV_GCC_DRIVER} -print-file-name=include OUTPUT_VARIABLE fbv_gcc_include
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  execute_process(COMMAND ${FBV_GCC_DRIVER} -print-file-name=libgccjit.so OUTPUT_VARIABLE fbv_gccjit_so
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+if(FBV_GCC_DRIVER AND EXISTS "${fbv_gcc_include}/libgccjit.h" AND IS_ABSOLUTE "${fbv_gccjit_so}"
+   AND EXISTS "${fbv_gccjit_so}")
+  set(FBV_GCCJIT_HEADER "${fbv_gcc_include}/libgccjit.h")
+  file(REAL_PATH "${fbv_gccjit_so}" FBV_GCCJIT_LIBRARY)  # the versioned file of the runtime package
+  message(STATUS "libgccjit: ${FBV_GCCJIT_LIBRARY} (native tier of the expression language enabled)")
+else()
+  set(FBV_GCCJIT_HEADER "")
+  message(STATUS "libgccjit not found (install libgccjit-12-dev): problem-file expressions are "
+                 "interpreted only")
+endif()
 if(FBV_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -50,10 +50,7 @@ const FunctionInfo* FindFunction(std::string_view name) {
   return nullptr;
 }
 
-bool IsBinary(OpCode op) {
-  return op == OpCode::kAdd || op == OpCode::kSub || op == OpCode::kMul || op == OpCode::kDiv ||
-         op == OpCode::kMin || op == OpCode::kMax;
-}
+bool IsBinary(OpCode op) { return IsBinaryOp(op); }
 bool IsCommutative(OpCode op) {
   return op == OpCode::kAdd || op == OpCode::kMul || op == OpCode::kMin || op == OpCode::kMax;
 }
@@ -141,6 +138,12 @@ const char* OpName(OpCode op) {
   for (const FunctionInfo& f : kFunctions)
     if (f.op == op) return f.name;
   return "?";
+}
+
+bool Program::CompileNative() const { return native_ != nullptr && native_->Compile(*this); }
+
+std::string Program::native_status() const {
+  return native_ != nullptr ? native_->status() : "interpreted: no native tier (default-constructed or InterpretedCopy)";
 }
 
 std::vector<int> Program::DegreeIn(const std::vector<bool>& mask) const {
@@ -645,6 +648,7 @@ Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs,
   p.late_.assign(static_cast<std::size_t>(num_inputs_), false);
   for (int i = 0; i < num_inputs_ && i < static_cast<int>(late_inputs.size()); ++i) p.late_[i] = late_inputs[i];
   for (NodeId o : outputs) p.outputs_.push_back(slot[o]);
+  p.native_ = std::make_shared<NativeTier>();
   return p;
 }
 

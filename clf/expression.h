@@ -28,6 +28,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -37,6 +38,7 @@
 
 #include "bounds/dual.h"
 #include "bounds/interval.h"
+#include "clf/native_program.h"
 
 namespace fbv::clf {
 
@@ -71,6 +73,12 @@ enum class OpCode : std::uint8_t {
 
 /// Name of an op as written in expressions ("+", "sin", ...).
 const char* OpName(OpCode op);
+
+/// True for the ops with two operands (Instruction::b is unused for the others).
+constexpr bool IsBinaryOp(OpCode op) {
+  return op == OpCode::kAdd || op == OpCode::kSub || op == OpCode::kMul || op == OpCode::kDiv ||
+         op == OpCode::kMin || op == OpCode::kMax;
+}
 
 /// Dispatch codes of the interpreter, chosen by ExpressionCompiler::Compile (the semantics of
 /// every instruction stay those of its OpCode; the structural analyses read only `op`):
@@ -259,10 +267,18 @@ inline void Chain3(const Instruction* x, const double* s, double* dst) {
   dst[2] = t;
 }
 
+/// min and max over double: fmin and fmax with the choice between equal operands (+0 and -0)
+/// fixed: a < b ? a : b (a > b ? a : b), the other operand when one is NaN (a when both are).
+/// This is glibc's fmin/fmax on x86-64 for every non-NaN pair, but written out: GCC treats
+/// fmin/fmax as commutative and may swap the operands of a call, which made min(+0, -0) depend
+/// on the compiler (the native tier, clf/native_program.cc, emits the same comparisons).
+inline double MinDouble(double a, double b) { return b != b ? a : (a < b ? a : b); }
+inline double MaxDouble(double a, double b) { return b != b ? a : (a > b ? a : b); }
+
 template <typename T>
 T Min(const T& a, const T& b) {
   if constexpr (std::is_same_v<T, double>) {
-    return std::fmin(a, b);
+    return MinDouble(a, b);
   } else {
     using boost::numeric::min;
     return min(a, b);
@@ -271,7 +287,7 @@ T Min(const T& a, const T& b) {
 template <typename T>
 T Max(const T& a, const T& b) {
   if constexpr (std::is_same_v<T, double>) {
-    return std::fmax(a, b);
+    return MaxDouble(a, b);
   } else {
     using boost::numeric::max;
     return max(a, b);
@@ -310,6 +326,24 @@ class Program {
 
   /// Number of instructions that do not depend on the late inputs (they come first).
   int num_early() const { return num_early_; }
+  /// For each input, whether it is late (the late_inputs of ExpressionCompiler::Compile).
+  const std::vector<bool>& late_inputs() const { return late_; }
+
+  /// Compiles the double evaluation to native code now instead of after kNativeCompileThreshold
+  /// double evaluations (clf/native_program.h); for tests and benchmarks. Returns true if Eval
+  /// and EvalLate over double run native code from now on (false: they stay interpreted, for
+  /// the reason in native_status()). Copies of a program share its native code.
+  bool CompileNative() const;
+  /// A copy that is always interpreted (no native tier; for comparisons with native code).
+  Program InterpretedCopy() const {
+    Program p = *this;
+    p.native_ = nullptr;
+    return p;
+  }
+  /// True once the double evaluation runs native code.
+  bool is_native() const { return native_ != nullptr && native_->eval() != nullptr; }
+  /// "native", or "interpreted: <why>" (not compiled yet, FBV_NO_NATIVE, a libgccjit error, ...).
+  std::string native_status() const;
 
   /// Convenience: the outputs as a vector.
   template <typename T>
@@ -337,6 +371,9 @@ class Program {
   std::vector<Constant> constants_;
   std::vector<Instruction> code_;
   std::vector<std::int32_t> outputs_;
+  /// The native tier (evaluation counter and compiled code), shared by copies; null for a
+  /// default-constructed program, which is always interpreted.
+  std::shared_ptr<NativeTier> native_;
 };
 
 /// Parses expressions over named inputs into one DAG and compiles chosen nodes into a Program.
@@ -402,6 +439,15 @@ template <typename T>
 void Program::Eval(const T* in, T* out, std::vector<T>& work) const {
   const std::size_t nslots = static_cast<std::size_t>(num_slots());
   if (work.size() < nslots) work.resize(nslots, expression_detail::FromConstant<T>(Constant{}));
+  if constexpr (std::is_same_v<T, double>) {
+    if (native_ != nullptr) {
+      if (const NativeEvalFunction f = native_->eval(); f != nullptr) {
+        f(in, out, work.data());
+        return;
+      }
+      native_->CountInterpretedEval(*this);
+    }
+  }
   T* s = work.data();
   for (int i = 0; i < num_inputs_; ++i) s[i] = in[i];
   T* c = s + num_inputs_;
@@ -412,6 +458,15 @@ void Program::Eval(const T* in, T* out, std::vector<T>& work) const {
 
 template <typename T>
 void Program::EvalLate(const T* in, T* out, std::vector<T>& work) const {
+  if constexpr (std::is_same_v<T, double>) {
+    if (native_ != nullptr) {
+      if (const NativeEvalFunction f = native_->eval_late(); f != nullptr) {
+        f(in, out, work.data());
+        return;
+      }
+      native_->CountInterpretedEval(*this);
+    }
+  }
   T* s = work.data();
   for (int i = 0; i < num_inputs_; ++i)
     if (late_[i]) s[i] = in[i];
