@@ -5,12 +5,17 @@
 /// (tests/clf/expression_fuzz_smoke_test.cc).
 
 #include <algorithm>
+#include <bit>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "bounds/errors.h"
@@ -18,6 +23,7 @@
 #include "bounds/problem.h"
 #include "clf/expression.h"
 #include "clf/min_type_problem.h"
+#include "clf/native_program.h"
 #include "clf/problem_file.h"
 
 namespace fbv::fuzz {
@@ -78,6 +84,151 @@ inline bool FuzzOneExpression(std::string_view text) {
   return true;
 }
 
+
+/// Differential check of the native tier (clf/native_program.h) against the interpreter for
+/// accepted expression texts, batched so that one libgccjit compilation (tens of ms to seconds)
+/// serves many inputs: Add queues a text, and once the queue holds kMaxInstructions
+/// instructions (or at Flush) all queued texts are compiled as one program over x1, x2, u, lam
+/// (lam late) with one output per text, compiled to native code, and evaluated by both tiers at
+/// kPoints points (ordinary values, then signed zeros, infinities, NaNs, huge, tiny and negative
+/// values): Eval, EvalLate for a new lam, and the mixes native Eval + interpreted EvalLate and
+/// interpreted Eval + native EvalLate must give the interpreter's bits (any NaN matching any NaN:
+/// the payload of a NaN from two NaN operands follows operand order, which compilers choose).
+/// A difference prints the text and aborts. With `time_share` < 1, Add queues a text only while
+/// the time spent compiling and checking is below that share of the time since the first Add,
+/// which keeps the fuzzer's throughput; replay a single input with time_share 1 and a flush.
+class NativeDifferential {
+ public:
+  static constexpr int kMaxInstructions = 400;
+  static constexpr int kPoints = 48;
+
+  explicit NativeDifferential(double time_share) : time_share_(time_share) {
+    // Queued texts live in storage reserved once: libFuzzer runs a (slow) leak scan after every
+    // input that allocates more than it frees.
+    buffer_.reserve(kBufferBytes);
+    spans_.reserve(kMaxInstructions);
+  }
+
+  /// Queues `text` (an expression FuzzOneExpression accepted) if the time budget allows.
+  void Add(std::string_view text) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!started_) {
+      started_ = true;
+      start_ = now;
+    }
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (time_share_ < 1.0 && spent_ > time_share_ * elapsed) return;
+    clf::ExpressionCompiler c = Compiler();
+    try {
+      c.Parse(text, {});
+    } catch (const bounds::InputError&) {
+      return;
+    }
+    if (buffer_.size() + text.size() > kBufferBytes || spans_.size() == spans_.capacity()) Flush();
+    spans_.emplace_back(buffer_.size(), text.size());
+    buffer_.append(text);
+    instructions_ += c.num_nodes();
+    if (instructions_ >= kMaxInstructions) Flush();
+  }
+
+  /// Checks the queued texts now.
+  void Flush() {
+    if (spans_.empty()) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    clf::ExpressionCompiler c = Compiler();
+    std::vector<clf::ExpressionCompiler::NodeId> nodes;
+    for (std::size_t j = 0; j < spans_.size(); ++j) nodes.push_back(c.Parse(Text(j), {}));
+    const clf::Program native = c.Compile(nodes, {false, false, false, true});
+    if (native.CompileNative()) {
+      Check(native);
+      ++batches_;
+      checked_ += spans_.size();
+    } else if (clf::NativeTierBuilt() && !clf::NativeDisabledByEnvironment(std::getenv("FBV_NO_NATIVE"))) {
+      std::fprintf(stderr, "native differential: compilation failed: %s\n", native.native_status().c_str());
+      std::abort();
+    }
+    spans_.clear();
+    buffer_.clear();
+    instructions_ = 0;
+    spent_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// Texts checked and native programs compiled so far.
+  std::size_t checked() const { return checked_; }
+  int batches() const { return batches_; }
+
+ private:
+  static constexpr std::size_t kBufferBytes = 1 << 16;
+
+  std::string_view Text(std::size_t j) const {
+    return std::string_view(buffer_).substr(spans_[j].first, spans_[j].second);
+  }
+
+  static clf::ExpressionCompiler Compiler() {
+    clf::ExpressionCompiler c;
+    const clf::SourceLocation where{"fuzz", 1, 1};
+    for (const char* name : {"x1", "x2", "u", "lam"}) c.DeclareInput(name, where);
+    clf::Constant a;
+    clf::ParseDecimal("0.5", &a);
+    c.DefineConstant("a", a, where);
+    return c;
+  }
+
+  static double PointValue(int k, int i) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    static const double kEdges[] = {0.0, -0.0, kInf, -kInf, std::numeric_limits<double>::quiet_NaN(), 1e308,
+                                    -1e308, 5e-324, -1e-300, -1.0, -2.5, 710.0, 0.5, 2.0, 1e16, -0.75};
+    static const double kPlain[] = {0.3, -1.25, 0.75, 2.0, -0.1, 1.5, -3.0, 0.01};
+    if (k < 8) return kPlain[(k + 3 * i) % 8] * (1.0 + 0.125 * k);
+    return kEdges[(k * 7 + i * 5 + (k * i) % 3) % 16];
+  }
+
+  void Check(const clf::Program& native) const {
+    const clf::Program interpreted = native.InterpretedCopy();
+    const std::size_t m = static_cast<std::size_t>(native.num_outputs());
+    std::vector<double> want(m), got(m), want_late(m);
+    for (int k = 0; k < kPoints; ++k) {
+      std::vector<double> in(4);
+      for (int i = 0; i < 4; ++i) in[static_cast<std::size_t>(i)] = PointValue(k, i);
+      std::vector<double> in2 = in;
+      in2[3] = PointValue(k + 5, 3);
+      std::vector<double> wi, wn;
+      interpreted.Eval(in.data(), want.data(), wi);
+      native.Eval(in.data(), got.data(), wn);
+      Compare(want, got, "Eval", k);
+      std::vector<double> wi2 = wi, wn2 = wn;
+      interpreted.EvalLate(in2.data(), want_late.data(), wi);
+      native.EvalLate(in2.data(), got.data(), wn);
+      Compare(want_late, got, "EvalLate", k);
+      interpreted.EvalLate(in2.data(), got.data(), wn2);  // after the native Eval
+      Compare(want_late, got, "interpreted EvalLate after native Eval", k);
+      native.EvalLate(in2.data(), got.data(), wi2);  // after the interpreted Eval
+      Compare(want_late, got, "native EvalLate after interpreted Eval", k);
+    }
+  }
+
+  void Compare(const std::vector<double>& want, const std::vector<double>& got, const char* what, int point) const {
+    for (std::size_t j = 0; j < want.size(); ++j) {
+      if (std::bit_cast<std::uint64_t>(want[j]) == std::bit_cast<std::uint64_t>(got[j]) ||
+          (std::isnan(want[j]) && std::isnan(got[j])))
+        continue;
+      const std::string text(Text(j));
+      std::fprintf(stderr, "native differential: %s at point %d: interpreter %a, native %a for: %s\n", what, point,
+                   want[j], got[j], text.c_str());
+      std::abort();
+    }
+  }
+
+  double time_share_;
+  bool started_ = false;
+  std::chrono::steady_clock::time_point start_;
+  double spent_ = 0.0;
+  std::string buffer_;                                       // the queued texts, concatenated
+  std::vector<std::pair<std::size_t, std::size_t>> spans_;  // (offset, length) of each in buffer_
+  int instructions_ = 0;
+  std::size_t checked_ = 0;
+  int batches_ = 0;
+};
 
 namespace fuzz_detail {
 

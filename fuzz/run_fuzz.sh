@@ -22,12 +22,28 @@ CXX=${CXX:-clang++-14}
 FLAGS=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -frounding-math -ffp-contract=off -I"$ROOT" -I/usr/include/eigen3)
 
+# The native tier (clf/native_program.cc) with libgccjit, found as CMakeLists.txt finds it; it is
+# dlopen'ed at run time, so nothing more is linked. Without it the harnesses are interpreter-only.
+GCCJIT_DEFS=()
+gccjit_include=$(gcc -print-file-name=include 2>/dev/null || true)
+gccjit_so=$(readlink -f "$(gcc -print-file-name=libgccjit.so 2>/dev/null)" 2>/dev/null || true)
+if [[ -f "$gccjit_include/libgccjit.h" && -f "$gccjit_so" ]]; then
+  GCCJIT_DEFS=(-DFBV_HAVE_GCCJIT=1 "-DFBV_GCCJIT_HEADER=\"$gccjit_include/libgccjit.h\""
+               "-DFBV_GCCJIT_LIBRARY=\"$gccjit_so\"")
+else
+  echo "libgccjit not found: the harnesses are built without the native tier" >&2
+fi
+# libgccjit keeps its compiler state for the life of the process (not a leak of ours).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$ROOT/fuzz/lsan.supp"
+
 build_expression() {
-  [[ "$OUT/expression_fuzzer" -nt clf/expression.cc && "$OUT/expression_fuzzer" -nt clf/expression.h &&
-     "$OUT/expression_fuzzer" -nt fuzz/fuzz_one.h ]] && return 0
+  local newest
+  newest=$(ls -t clf/expression.cc clf/expression.h clf/native_program.cc clf/native_program.h fuzz/fuzz_one.h \
+               fuzz/expression_fuzzer.cc | head -1)
+  [[ "$OUT/expression_fuzzer" -nt "$newest" ]] && return 0
   echo "building $OUT/expression_fuzzer"
-  "$CXX" "${FLAGS[@]}" fuzz/expression_fuzzer.cc clf/expression.cc bounds/interval.cc \
-    -o "$OUT/expression_fuzzer"
+  "$CXX" "${FLAGS[@]}" "${GCCJIT_DEFS[@]}" fuzz/expression_fuzzer.cc clf/expression.cc clf/native_program.cc \
+    bounds/interval.cc -ldl -o "$OUT/expression_fuzzer"
 }
 
 build_problem() {
@@ -39,18 +55,18 @@ build_problem() {
   # Objects are compiled one by one (2 cores on the shared machine) and cached in $OUT/obj.
   mkdir -p "$OUT/obj"
   local objs=()
-  for src in fuzz/problem_file_fuzzer.cc clf/problem_file.cc clf/expression.cc clf/min_type_problem.cc \
-             clf/pwa_clf.cc bounds/interval.cc bounds/problem.cc; do
+  for src in fuzz/problem_file_fuzzer.cc clf/problem_file.cc clf/expression.cc clf/native_program.cc \
+             clf/min_type_problem.cc clf/pwa_clf.cc bounds/interval.cc bounds/problem.cc; do
     local obj="$OUT/obj/$(echo "$src" | tr / _).o"
     if [[ ! "$obj" -nt "$src" || "$obj" -ot "$newest" ]]; then
       local extra=()
       [[ "$src" == fuzz/* ]] || extra=(-fsanitize=fuzzer-no-link)
       "$CXX" "${FLAGS[@]/-fsanitize=fuzzer,address,undefined/-fsanitize=address,undefined}" "${extra[@]}" \
-        -c "$src" -o "$obj"
+        "${GCCJIT_DEFS[@]}" -c "$src" -o "$obj"
     fi
     objs+=("$obj")
   done
-  "$CXX" -fsanitize=fuzzer,address,undefined "${objs[@]}" -lyaml-cpp -lgmp -lmpfr -lpthread \
+  "$CXX" -fsanitize=fuzzer,address,undefined "${objs[@]}" -lyaml-cpp -lgmp -lmpfr -lpthread -ldl \
     -o "$OUT/problem_file_fuzzer"
 }
 
