@@ -1,8 +1,13 @@
 // The compiled expression language against the hand-written templated ENDI model (issue 6:
 // "no slower than 3x the hand-written templated ENDI model"). Every pair below runs the SAME work
 // over the SAME scalar type; only the source of G differs:
-//  - file:    examples/endi.yaml, i.e. a clf::Program interpreted over the scalar type;
+//  - file:    examples/endi.yaml, i.e. a clf::Program interpreted over the scalar type, or for
+//             double its native code (clf/native_program.h; compiled before timing);
+//  - file_interpreted (Gscalar/double only): the same program, always interpreted;
 //  - written: the templates of clf/endi.h.
+// Gcall/EvalG/file and L_double/file run the loaded file's own program, which the warm-up
+// (WarmUpFile) has pushed past kNativeCompileThreshold; run with FBV_NO_NATIVE=1 for their
+// interpreted figures.
 // Groups:
 //  - Gscalar/<type>/{file,written}: one evaluation of G(x; lambda) over double, FastInterval
 //    (inside one bounds::UpwardScope), Interval (reference), Dual<double, 5> (value and gradient
@@ -29,6 +34,7 @@
 #include "clf/endi_problem.h"
 #include "clf/expression.h"
 #include "clf/min_type_problem.h"
+#include "clf/native_program.h"
 #include "clf/problem_file.h"
 
 namespace {
@@ -116,6 +122,8 @@ const fbv::clf::MinTypeProblem& Pick(bool file) {
   return file ? File() : static_cast<const fbv::clf::MinTypeProblem&>(Written());
 }
 
+std::vector<Vec> Points();
+
 /// G of examples/endi.yaml compiled directly (inputs p1, p2, p3, e1, e2, lam; lam late), the same
 /// text as the file; checked against the loaded file at a point before any timing.
 const fbv::clf::Program& FileProgram() {
@@ -136,9 +144,31 @@ const fbv::clf::Program& FileProgram() {
     Vec x(5);
     x << 0.3, -0.2, 0.5, 0.1, -0.4;
     if (p.Eval(in)[0] != File().EvalG(x, 1.1)) std::abort();  // the bench program is the file's G
+    // The native tier (clf/native_program.h) would switch in after kNativeCompileThreshold
+    // evaluations, i.e. inside some benchmark's first batches; compile it now so that no timed
+    // run includes the ~70 ms compilation. "file_interpreted" below times InterpretedCopy().
+    // (No-op when the tier is unavailable or FBV_NO_NATIVE=1: "file" is then interpreted too.)
+    p.CompileNative();
     return p;
   }();
   return prog;
+}
+
+/// The same program, always interpreted (the interpreter's figure beside the native one).
+const fbv::clf::Program& FileProgramInterpreted() {
+  static const fbv::clf::Program prog = FileProgram().InterpretedCopy();
+  return prog;
+}
+
+/// Evaluates the loaded file's G past kNativeCompileThreshold (outside any timed loop), so that
+/// its own program is compiled before the Gcall and L benchmarks time it.
+void WarmUpFile() {
+  static const bool done = [] {
+    const auto xs = Points();
+    for (int k = 0; k < 2 * fbv::clf::kNativeCompileThreshold; ++k) File().EvalG(xs[k % xs.size()], 0.01 * k);
+    return true;
+  }();
+  (void)done;
 }
 
 std::vector<Vec> Points() {
@@ -192,7 +222,11 @@ template <typename T>
 constexpr bool kNeedsUpward = std::is_same_v<T, FastInterval> ||
                               std::is_same_v<T, bounds::Dual<FastInterval, 5>>;
 
-template <typename T, bool kFile>
+/// Source of G in BM_GScalar: the file's program (native for double once compiled), the same
+/// program always interpreted, or the hand-written templates of clf/endi.h.
+enum Source { kWritten, kFileProgram, kFileInterpreted };
+
+template <typename T, Source kSource>
 void BM_GScalar(benchmark::State& state) {
   using std::cos, std::sin;
   const auto xs = Points();
@@ -203,7 +237,7 @@ void BM_GScalar(benchmark::State& state) {
     in[5] = Lift<T>::Lam(Lambda(k));
     ins.push_back(in);
   }
-  const fbv::clf::Program& prog = FileProgram();
+  const fbv::clf::Program& prog = kSource == kFileInterpreted ? FileProgramInterpreted() : FileProgram();
   std::vector<T> work;
   std::optional<bounds::UpwardScope> upward;
   if constexpr (kNeedsUpward<T>) upward.emplace();
@@ -211,7 +245,7 @@ void BM_GScalar(benchmark::State& state) {
   for (auto _ : state) {
     const std::array<T, 6>& in = ins[k++ % ins.size()];
     T out;
-    if constexpr (kFile) {
+    if constexpr (kSource != kWritten) {
       prog.Eval(in.data(), &out, work);
     } else {
       out = endi::G(endi::State<T>{in[0], in[1], in[2], in[3], in[4]}, cos(in[5]), sin(in[5]));
@@ -221,16 +255,17 @@ void BM_GScalar(benchmark::State& state) {
 }
 using DualD5 = bounds::Dual<double, 5>;
 using DualF5 = bounds::Dual<FastInterval, 5>;
-BENCHMARK(BM_GScalar<double, true>)->Name("Gscalar/double/file");
-BENCHMARK(BM_GScalar<double, false>)->Name("Gscalar/double/written");
-BENCHMARK(BM_GScalar<FastInterval, true>)->Name("Gscalar/FastInterval/file");
-BENCHMARK(BM_GScalar<FastInterval, false>)->Name("Gscalar/FastInterval/written");
-BENCHMARK(BM_GScalar<Interval, true>)->Name("Gscalar/Interval/file");
-BENCHMARK(BM_GScalar<Interval, false>)->Name("Gscalar/Interval/written");
-BENCHMARK(BM_GScalar<DualD5, true>)->Name("Gscalar/Dual<double,5>/file");
-BENCHMARK(BM_GScalar<DualD5, false>)->Name("Gscalar/Dual<double,5>/written");
-BENCHMARK(BM_GScalar<DualF5, true>)->Name("Gscalar/Dual<FastInterval,5>/file");
-BENCHMARK(BM_GScalar<DualF5, false>)->Name("Gscalar/Dual<FastInterval,5>/written");
+BENCHMARK(BM_GScalar<double, kFileProgram>)->Name("Gscalar/double/file");
+BENCHMARK(BM_GScalar<double, kFileInterpreted>)->Name("Gscalar/double/file_interpreted");
+BENCHMARK(BM_GScalar<double, kWritten>)->Name("Gscalar/double/written");
+BENCHMARK(BM_GScalar<FastInterval, kFileProgram>)->Name("Gscalar/FastInterval/file");
+BENCHMARK(BM_GScalar<FastInterval, kWritten>)->Name("Gscalar/FastInterval/written");
+BENCHMARK(BM_GScalar<Interval, kFileProgram>)->Name("Gscalar/Interval/file");
+BENCHMARK(BM_GScalar<Interval, kWritten>)->Name("Gscalar/Interval/written");
+BENCHMARK(BM_GScalar<DualD5, kFileProgram>)->Name("Gscalar/Dual<double,5>/file");
+BENCHMARK(BM_GScalar<DualD5, kWritten>)->Name("Gscalar/Dual<double,5>/written");
+BENCHMARK(BM_GScalar<DualF5, kFileProgram>)->Name("Gscalar/Dual<FastInterval,5>/file");
+BENCHMARK(BM_GScalar<DualF5, kWritten>)->Name("Gscalar/Dual<FastInterval,5>/written");
 
 // ---- Gcall: the MinTypeProblem members ---------------------------------------------------------
 
@@ -242,6 +277,7 @@ void BM_GCall(benchmark::State& state) {
   std::vector<IVec> boxes;
   for (const Vec& x : xs) boxes.push_back(Box(x, 1e-3));
   const fbv::clf::MinTypeProblem& p = Pick(kFile);
+  if (kFile) WarmUpFile();
   std::size_t k = 0;
   for (auto _ : state) {
     const std::size_t i = k % xs.size();
@@ -272,6 +308,7 @@ BENCHMARK(BM_GCall<kEncloseDGDLambda, false>)->Name("Gcall/EncloseDGDLambda/writ
 
 template <int kWhich>  // 0 file, 1 written (same generic algorithm), 2 EndiProblem's exact method
 void BM_L_Double(benchmark::State& state) {
+  if (kWhich == 0) WarmUpFile();
   const auto xs = Points();
   std::size_t k = 0;
   for (auto _ : state) {
