@@ -20,7 +20,11 @@
 /// Expressions are parsed into one shared DAG (identical subexpressions are one node, constant
 /// subexpressions are folded) and compiled into a Program: a flat list of instructions over
 /// numbered slots, interpreted by the template Program::Eval for every scalar type (double,
-/// Interval, FastInterval, and the forward-mode dual numbers of bounds/dual.h).
+/// Interval, FastInterval, and the forward-mode dual numbers of bounds/dual.h). For double the
+/// evaluation is tiered: after kNativeCompileThreshold double evaluations a program compiles
+/// itself once to native code with libgccjit (clf/native_program.h), which gives the
+/// interpreter's results bit for bit (NaN payloads aside) and keeps `work` interchangeable;
+/// FBV_NO_NATIVE=1 keeps everything interpreted, and without libgccjit nothing changes.
 
 #include <bit>
 #include <cmath>

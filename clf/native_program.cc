@@ -38,6 +38,12 @@ std::vector<bool> NativeEvalLateReads(const Program& p) {
   return reads;
 }
 
+namespace {
+std::atomic<int> native_compilations{0};
+}  // namespace
+
+int NativeCompilations() { return native_compilations.load(std::memory_order_relaxed); }
+
 NativeTier::~NativeTier() = default;
 
 std::string NativeTier::status() const {
@@ -392,6 +398,7 @@ bool NativeTier::Compile(const Program& p) {
                            std::memory_order_release);
     eval_late_.store(c.eval_late, std::memory_order_release);
     eval_.store(c.eval, std::memory_order_release);
+    native_compilations.fetch_add(1, std::memory_order_relaxed);
   });
   return eval() != nullptr;
 }

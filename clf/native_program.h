@@ -36,10 +36,14 @@ namespace fbv::clf {
 class Program;
 
 /// Number of double evaluations (Eval and EvalLate together) of one program after which it is
-/// compiled to native code. A compilation takes about 70 ms (libgccjit at -O2, which runs `as`
-/// and `ld`), i.e. the time of some 10^6 interpreted evaluations of a small G: programs
-/// evaluated only a few times never pay it.
-inline constexpr int kNativeCompileThreshold = 2000;
+/// compiled to native code: the break-even point. A compilation takes 40 ms plus about 1 ms per
+/// instruction (libgccjit at -O2, which runs `as` and `ld`; about 70 ms for the ENDI G), and
+/// native code saves about 1 ns per instruction and evaluation, so compiling after some 10^6
+/// evaluations never costs more than twice the best choice made in hindsight (the rent-or-buy
+/// rule). Loading a problem file (its positive-definiteness sampling evaluates a min-type G
+/// some 10^5 times) and the test suite stay below it; long double-heavy runs (sampling, EvalL,
+/// simulation) cross it once per program.
+inline constexpr int kNativeCompileThreshold = 1000000;
 
 /// Compiled code of Program::Eval<double>: out[k] = output k at `in`; stores the slots of
 /// NativeEvalLateReads into `work`. @pre work has room for Program::num_slots() entries.
@@ -48,6 +52,9 @@ using NativeEvalFunction = void (*)(const double* in, double* out, double* work)
 /// True if the value of the environment variable FBV_NO_NATIVE (nullptr when unset) disables the
 /// native tier: any non-empty value other than "0".
 bool NativeDisabledByEnvironment(const char* value);
+
+/// Number of programs compiled to native code so far in this process (for tests and diagnostics).
+int NativeCompilations();
 
 /// True if this build can generate native code (libgccjit's header was found at configure time;
 /// the library itself is loaded at the first compilation and may still be missing then).

@@ -217,8 +217,10 @@ TEST(NativeProgramTest, ExampleFilesAreBitForBitTheInterpreter) {
 TEST(NativeProgramTest, LoadedFilesGiveTheSameResultsAcrossTheTierSwitch) {
   // End to end: the loaded problems' own programs switch tier inside (EvalG mixes Eval and
   // EvalLate through its per-thread memo); results before and after are the same bits.
+  const int compiled_before_load = NativeCompilations();
   const auto endi = LoadProblemFile(kExamples + "endi.yaml");
   const auto ni = LoadProblemFile(kExamples + "ni.yaml");
+  EXPECT_EQ(NativeCompilations(), compiled_before_load) << "loading a problem file compiled a program";
   const auto& G = dynamic_cast<const MinTypeProblem&>(*endi);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> N(0.0, 0.7);
@@ -236,8 +238,13 @@ TEST(NativeProgramTest, LoadedFilesGiveTheSameResultsAcrossTheTierSwitch) {
     }
     return r;
   };
-  const std::vector<double> before = sweep();  // 1200 evaluations per program: interpreted
-  for (int k = 0; k < 3; ++k) sweep();           // crosses kNativeCompileThreshold
+  const std::vector<double> before = sweep();
+  ASSERT_EQ(NativeCompilations(), compiled_before_load) << "the first sweep was not interpreted";
+  for (int k = 0; k < kNativeCompileThreshold; ++k) {  // past the threshold of both programs
+    G.EvalG(xs[k % xs.size()], 0.001 * k);
+    ni->L(xs[k % xs.size()].head(3));
+  }
+  if (NativeExpected()) EXPECT_EQ(NativeCompilations(), compiled_before_load + 2);  // G and L
   ASSERT_TRUE(SameBits(before, sweep()));
 }
 
