@@ -146,7 +146,7 @@ const fbv::clf::Program& FileProgram() {
     if (p.Eval(in)[0] != File().EvalG(x, 1.1)) std::abort();  // the bench program is the file's G
     // The native tier (clf/native_program.h) would switch in after kNativeCompileThreshold
     // evaluations, i.e. inside some benchmark's first batches; compile it now so that no timed
-    // run includes the ~70 ms compilation. "file_interpreted" below times InterpretedCopy().
+    // run includes the compilation (0.1-0.2 s). "file_interpreted" below times InterpretedCopy().
     // (No-op when the tier is unavailable or FBV_NO_NATIVE=1: "file" is then interpreted too.)
     p.CompileNative();
     return p;

@@ -10,6 +10,8 @@
 
 #if FBV_HAVE_GCCJIT
 #include <dlfcn.h>
+#include <pthread.h>
+#include <signal.h>
 #include FBV_GCCJIT_HEADER  // libgccjit.h, by full path (CMakeLists.txt)
 #include <math.h>  // ::sincos
 #endif
@@ -75,7 +77,8 @@ namespace {
 // 25 MB library into every executable would cost each process start some 15 ms).
 #define FBV_GCCJIT_API(X)                                                                          \
   X(gcc_jit_context_acquire) X(gcc_jit_context_release) X(gcc_jit_context_set_int_option)          \
-  X(gcc_jit_context_set_bool_option) X(gcc_jit_context_add_command_line_option)                    \
+  X(gcc_jit_context_set_bool_option) X(gcc_jit_context_set_bool_use_external_driver)               \
+  X(gcc_jit_context_add_command_line_option)                    \
   X(gcc_jit_context_get_type) X(gcc_jit_type_get_pointer) X(gcc_jit_type_get_const)                \
   X(gcc_jit_context_new_param) X(gcc_jit_context_new_function) X(gcc_jit_function_new_block)      \
   X(gcc_jit_function_new_local) X(gcc_jit_context_new_rvalue_from_double)                          \
@@ -348,6 +351,9 @@ Compiled CompileWithGccJit(const Program& p) {
   }
   jit.gcc_jit_context_set_int_option(ctx, GCC_JIT_INT_OPTION_OPTIMIZATION_LEVEL, 2);
   jit.gcc_jit_context_set_bool_option(ctx, GCC_JIT_BOOL_OPTION_DEBUGINFO, 0);
+  // The gcc driver as a separate process: libgccjit's embedded driver hangs on its own lock
+  // after a fatal error (e.g. no `as` on PATH), where the external one just fails.
+  jit.gcc_jit_context_set_bool_use_external_driver(ctx, 1);
   // IEEE semantics exactly as the interpreter's: no FMA contraction, no folding or reordering
   // that assumes round-to-nearest, x * 1.0 kept (signalling NaNs); sqrt needs no errno call.
   for (const char* option : {"-ffp-contract=off", "-frounding-math", "-fsignaling-nans", "-fno-math-errno"})
@@ -355,7 +361,14 @@ Compiled CompileWithGccJit(const Program& p) {
   Emitter emitter(jit, ctx, p);
   emitter.EmitFunction("fbv_native_eval", false);
   emitter.EmitFunction("fbv_native_eval_late", true);
+  // libgccjit runs `as` and `ld` as child processes and gives up when a signal interrupts its
+  // wait for them (then hangs on its own lock: found by the fuzzer, whose SIGALRM timer fires
+  // every second). Signals for this thread wait until the compilation is over.
+  sigset_t all, saved;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, &saved);
   gcc_jit_result* result = jit.gcc_jit_context_compile(ctx);
+  pthread_sigmask(SIG_SETMASK, &saved, nullptr);
   if (result == nullptr) {
     const char* e = jit.gcc_jit_context_get_first_error(ctx);
     out.error = std::string("libgccjit: ") + (e != nullptr ? e : "compilation failed");

@@ -20,9 +20,11 @@
 /// that an (interpreted or native) EvalLate reads (NativeEvalLateReads), and the native EvalLate
 /// reads those slots from `work`, so either tier may follow the other.
 ///
-/// Failure to compile (libgccjit missing at run time, no assembler or linker, a libgccjit error)
-/// is not an error: the program stays interpreted for good and the reason is kept
-/// (Program::native_status()). FBV_NO_NATIVE=1 in the environment disables the tier.
+/// Failure to compile (libgccjit missing at run time, no gcc driver, assembler or linker, a
+/// libgccjit error) is not an error: the program stays interpreted for good and the reason is
+/// kept (Program::native_status()). FBV_NO_NATIVE=1 in the environment disables the tier.
+/// The compiling thread blocks all signals while libgccjit runs (a signal interrupting its wait
+/// for `as`/`ld` made it fail and hang); they are delivered when the compilation is over.
 
 #include <atomic>
 #include <cstdint>
@@ -36,8 +38,8 @@ namespace fbv::clf {
 class Program;
 
 /// Number of double evaluations (Eval and EvalLate together) of one program after which it is
-/// compiled to native code: the break-even point. A compilation takes 40 ms plus about 1 ms per
-/// instruction (libgccjit at -O2, which runs `as` and `ld`; about 70 ms for the ENDI G), and
+/// compiled to native code: the break-even point. A compilation takes about 0.1 s plus 1 ms per
+/// instruction (libgccjit at -O2 runs the gcc driver, `as` and `ld`; 0.12-0.17 s for the ENDI G), and
 /// native code saves about 1 ns per instruction and evaluation, so compiling after some 10^6
 /// evaluations never costs more than twice the best choice made in hindsight (the rent-or-buy
 /// rule). Loading a problem file (its positive-definiteness sampling evaluates a min-type G

@@ -208,7 +208,10 @@ TEST(NativeProgramTest, ExampleFilesAreBitForBitTheInterpreter) {
   const ExamplePrograms e;
   int seed = 1;
   for (const Program* p : {&e.endi_f, &e.endi_G, &e.ni_f, &e.ni_L}) {
+    const auto start = std::chrono::steady_clock::now();
     FBV_REQUIRE_NATIVE(*p);
+    std::printf("%zu instructions compiled in %.0f ms\n", p->code().size(),
+                1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     ASSERT_NO_FATAL_FAILURE(ExpectNativeMatchesInterpreter(*p, 5000, 0.0, seed++));  // ordinary states
     ASSERT_NO_FATAL_FAILURE(ExpectNativeMatchesInterpreter(*p, 2000, 0.3, seed++));  // edge values mixed in
   }
@@ -376,6 +379,25 @@ TEST(NativeProgramTest, EvalLateReadsOnlyWhatNativeEvalStores) {
   int stored = 0;
   for (bool r : reads) stored += r;
   std::printf("native Eval stores %d of %zu slots\n", stored, nslots);
+}
+
+TEST(NativeProgramDeathTest, WithoutAnAssemblerProgramsStayInterpreted) {
+  // No gcc driver, `as` or `ld` on PATH: the compilation fails (it must not hang) and the
+  // program stays interpreted with the reason recorded. In a child process (PATH changes).
+  if (!NativeExpected()) GTEST_SKIP() << "native tier not built or FBV_NO_NATIVE";
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        setenv("PATH", "/nonexistent", 1);
+        const Program p = CompileTexts({"x"}, {}, {"x*x + 1"});
+        const bool compiled = p.CompileNative();
+        const std::string status = p.native_status();
+        std::fprintf(stderr, "status: %s\n", status.c_str());
+        const bool ok = !compiled && !p.is_native() && status.rfind("interpreted: libgccjit", 0) == 0 &&
+                        p.Eval(std::vector<double>{3.0})[0] == 10.0;
+        std::_Exit(ok ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "status: interpreted: libgccjit");
 }
 
 TEST(NativeProgramTest, LateSlotsReadFromWorkAreOnlyEarlyOnes) {
