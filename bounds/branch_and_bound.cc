@@ -18,11 +18,25 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Interval SumSquares(const IVec& b, int k) {
-  Interval q(0.0);
-  for (int i = 0; i < k; ++i) q += Square(b[i]);
+// The geometric tests below run in FastInterval inside one UpwardScope each: one rounding-mode
+// switch per call instead of one per operation (the switches were half of the instructions of a
+// branch and bound over a closed-form model, measured with callgrind).
+using F = FastInterval;
+
+/// sum_{i < k} b_i^2. @pre an UpwardScope is alive.
+F SumSquaresFast(const IVec& b, int k) {
+  F q(0.0);
+  for (int i = 0; i < k; ++i) q += boost::numeric::square(ToFast(b[i]));
   return q;
 }
+
+Interval SumSquares(const IVec& b, int k) {
+  UpwardScope upward;
+  return ToInterval(SumSquaresFast(b, k));
+}
+
+/// r^2. @pre an UpwardScope is alive.
+F SquareOfFast(double r) { return boost::numeric::square(F(r)); }
 
 Interval SquareOf(double r) { return Square(Interval(r)); }
 
@@ -46,46 +60,46 @@ struct Evaluated {
 
 /// sup over {x in box and region} of <gc, x - c>, rigorous upper end.
 double LinearSup(const Vec& gc, const Vec& c, const IVec& X, const Region& region) {
+  UpwardScope upward;
   const int d = static_cast<int>(X.size());
-  Interval box_part(0.0);
-  for (int i = 0; i < d; ++i) box_part += Interval(gc[i]) * (X[i] - Interval(c[i]));
+  F box_part(0.0);
+  for (int i = 0; i < d; ++i) box_part += F(gc[i]) * (ToFast(X[i]) - F(c[i]));
   double best = box_part.upper();
   if (region.kind == Region::Kind::kBox) return best;
   const int k = region.ball_dims;
-  Interval rest(0.0);
-  for (int i = k; i < d; ++i) rest += Interval(gc[i]) * (X[i] - Interval(c[i]));
-  Interval gb2(0.0), gbc(0.0);
+  F rest(0.0);
+  for (int i = k; i < d; ++i) rest += F(gc[i]) * (ToFast(X[i]) - F(c[i]));
+  F gb2(0.0), gbc(0.0);
   for (int i = 0; i < k; ++i) {
-    gb2 += Square(Interval(gc[i]));
-    gbc += Interval(gc[i]) * Interval(c[i]);
+    gb2 += boost::numeric::square(F(gc[i]));
+    gbc += F(gc[i]) * F(c[i]);
   }
   // The box's part of the region lies in the ball |x| <= outer: sup <g, x> = outer |g|.
-  const Interval ball = Interval(region.outer) * sqrt(gb2) - gbc + rest;
+  const F ball = F(region.outer) * sqrt(gb2) - gbc + rest;
   if (IsFinite(ball)) best = std::min(best, ball.upper());
   if (region.kind != Region::Kind::kAnnulus || region.inner <= 0.0) return best;
   // Inner sphere: with v = c (ball part), {|x| >= inner} within the box lies in the half-space
   // x.v >= t0, t0 = sqrt(|v|^2 (inner^2 - P2)), P2 >= |x - (x.v) v/|v|^2|^2 over the box.
-  Interval xv(0.0), v2(0.0), cv(0.0);
+  F xv(0.0), v2(0.0);
   for (int i = 0; i < k; ++i) {
-    xv += X[i] * Interval(c[i]);
-    v2 += Square(Interval(c[i]));
-    cv += Interval(c[i]) * Interval(c[i]);
+    xv += ToFast(X[i]) * F(c[i]);
+    v2 += boost::numeric::square(F(c[i]));
   }
+  const F cv = v2;
   if (!(xv.lower() > 0.0) || !(v2.lower() > 0.0)) return best;
-  Interval P2(0.0);
-  for (int i = 0; i < k; ++i) P2 += Square(X[i] - xv * Interval(c[i]) / v2);
-  const Interval t0sq = v2 * (SquareOf(region.inner) - P2);
+  F P2(0.0);
+  for (int i = 0; i < k; ++i) P2 += boost::numeric::square(ToFast(X[i]) - xv * F(c[i]) / v2);
+  const F t0sq = v2 * (SquareOfFast(region.inner) - P2);
   if (!(t0sq.lower() > 0.0)) return best;
-  const double t0 = sqrt(Interval(t0sq.lower())).lower();
+  const double t0 = sqrt(F(t0sq.lower())).lower();
   // g_ball = a v + g_perp.
-  Interval gv(0.0);
-  for (int i = 0; i < k; ++i) gv += Interval(gc[i]) * Interval(c[i]);
-  const Interval a = gv / v2;
+  F gv(0.0);
+  for (int i = 0; i < k; ++i) gv += F(gc[i]) * F(c[i]);
+  const F a = gv / v2;
   if (!(a.upper() <= 0.0)) return best;
-  Interval perp(0.0);
-  for (int i = 0; i < k; ++i)
-    perp += (Interval(gc[i]) - a * Interval(c[i])) * (X[i] - Interval(c[i]));
-  const Interval half = a * (Interval(t0) - cv) + perp + rest;
+  F perp(0.0);
+  for (int i = 0; i < k; ++i) perp += (F(gc[i]) - a * F(c[i])) * (ToFast(X[i]) - F(c[i]));
+  const F half = a * (F(t0) - cv) + perp + rest;
   if (IsFinite(half)) best = std::min(best, half.upper());
   return best;
 }
@@ -135,6 +149,7 @@ Evaluated EvaluateBox(const Objective& f, const Region& region, const IVec& X, b
   if (IsEmpty(natural)) e.nan = true;
   else upper = natural.upper();
   std::optional<Interval> fc_memo;  // f at the centre, reused for the point value
+  std::optional<Vec> ascent;        // mid of the gradient enclosure, when finite
   if (mean_value && f.gradient) {
     const IVec G = f.gradient(X);
     const Interval fc = at_point(c);
@@ -143,13 +158,12 @@ Evaluated EvaluateBox(const Objective& f, const Region& region, const IVec& X, b
     for (int i = 0; ok && i < d; ++i) ok = IsFinite(G[i]);
     if (ok) {
       Vec gc(d);
-      Interval second(0.0);
-      for (int i = 0; i < d; ++i) {
-        gc[i] = Mid(G[i]);
-        second += (G[i] - Interval(gc[i])) * (X[i] - Interval(c[i]));
-      }
+      for (int i = 0; i < d; ++i) gc[i] = Mid(G[i]);
+      ascent = gc;
       const double lin = LinearSup(gc, c, X, region);
-      const Interval mv = Interval(fc.upper()) + Interval(lin) + second;
+      UpwardScope upward;
+      F mv = F(fc.upper()) + F(lin);
+      for (int i = 0; i < d; ++i) mv += (ToFast(G[i]) - F(gc[i])) * (ToFast(X[i]) - F(c[i]));
       if (std::isfinite(mv.upper())) upper = std::min(upper, mv.upper());
     }
   }
@@ -169,6 +183,22 @@ Evaluated EvaluateBox(const Objective& f, const Region& region, const IVec& X, b
   // A box that meets the outer (inner) sphere: also the centre's direction on that sphere. The
   // sup of a function increasing outward is on the sphere, where box centres never lie (ENDI's L
   // at (0, 0, S, 0, 0), the inf of L on the inner sphere of an annulus).
+  // Coordinates outside the ball (the input box U of Mtilde): the sup of a function increasing
+  // toward a face of U is on that face, where box centres never lie. Also the box's vertex in
+  // those coordinates in the direction of the gradient (radially projected onto the outer sphere
+  // in the ball coordinates when the box meets it).
+  const int k_ball = region.kind == Region::Kind::kBox ? 0 : region.ball_dims;
+  if (ascent && k_ball < d) {
+    Vec y = c;
+    for (int i = k_ball; i < d; ++i)
+      if ((*ascent)[i] != 0.0) y[i] = (*ascent)[i] > 0.0 ? X[i].upper() : X[i].lower();
+    if (k_ball > 0) {
+      const double ry = y.head(k_ball).norm();
+      if (ry > 0.0 && SumSquares(X, k_ball).upper() >= SquareOf(region.outer).lower())
+        y.head(k_ball) *= region.outer / ry;
+    }
+    if (y != c) try_point(y, false);
+  }
   if (region.kind != Region::Kind::kBox) {
     const int k = region.ball_dims;
     const double rc = c.head(k).norm();
@@ -259,9 +289,10 @@ std::optional<std::string> Region::Validate() const {
 
 bool Region::PossiblyMeets(const IVec& b) const {
   if (kind == Kind::kBox) return true;
-  const Interval q = SumSquares(b, ball_dims);
-  if (q.lower() > SquareOf(outer).upper()) return false;
-  if (kind == Kind::kAnnulus && q.upper() < SquareOf(inner).lower()) return false;
+  UpwardScope upward;
+  const F q = SumSquaresFast(b, ball_dims);
+  if (q.lower() > SquareOfFast(outer).upper()) return false;
+  if (kind == Kind::kAnnulus && q.upper() < SquareOfFast(inner).lower()) return false;
   return true;
 }
 
@@ -269,10 +300,11 @@ bool Region::CertainlyContains(const Vec& p) const {
   for (int i = 0; i < box.size(); ++i)
     if (!(box[i].lower() <= p[i] && p[i] <= box[i].upper())) return false;
   if (kind == Kind::kBox) return true;
-  Interval q(0.0);
-  for (int i = 0; i < ball_dims; ++i) q += Square(Interval(p[i]));
-  if (!(q.upper() <= SquareOf(outer).lower())) return false;
-  if (kind == Kind::kAnnulus && !(q.lower() >= SquareOf(inner).upper())) return false;
+  UpwardScope upward;
+  F q(0.0);
+  for (int i = 0; i < ball_dims; ++i) q += boost::numeric::square(F(p[i]));
+  if (!(q.upper() <= SquareOfFast(outer).lower())) return false;
+  if (kind == Kind::kAnnulus && !(q.lower() >= SquareOfFast(inner).upper())) return false;
   return true;
 }
 

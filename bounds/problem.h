@@ -66,6 +66,9 @@ class Problem {
   virtual IMat JacobianFx(const IVec& x, const IVec& u) const = 0;
   /// G(x) of a control-affine f (n x m). @pre control_affine().
   virtual Mat InputMatrix(const Vec& x) const;
+  /// Optional: enclosure of df/du over X x U' (n x m), for the centred form of Mtilde; nullopt
+  /// (the default) when the model does not provide it.
+  virtual std::optional<IMat> JacobianFu(const IVec& x, const IVec& u) const;
 
   /// L(x) with its active pieces.
   virtual ClfPoint EvalL(const Vec& x) const = 0;
@@ -77,6 +80,21 @@ class Problem {
   /// the box. For every x in the box, the Clarke gradient of L at x lies in the convex hull of
   /// the returned boxes, and D_theta L(x) lies in the hull of <g, theta> over them.
   virtual std::vector<IVec> EncloseGradients(const IVec& box) const = 0;
+  /// Enclosure whose upper end bounds |xi| for every Clarke gradient xi of L at every x in the
+  /// box, and whose lower end is at most the largest such |xi| (what LipL maximises). The default
+  /// takes the norms of the boxes of EncloseGradients; models with a closed form of the gradient
+  /// norm override it with a tighter one.
+  virtual Interval EncloseGradientNorm(const IVec& box) const;
+  /// Optional: enclosure of the Hessian of L over the box, for the centred form of LipL; only
+  /// for a CLF that is twice continuously differentiable on the box (one smooth piece). nullopt,
+  /// the default, when the model does not provide it.
+  virtual std::optional<IMat> EncloseHessian(const IVec& box) const;
+  /// Optional: a rigorous lower bound, over x in the box, of the decay rate
+  /// w(x) = -min over u in U of D_{f(x,u)} L(x), from a feedback u(x) in U that the model chooses
+  /// per state. For CLFs whose best input turns with the state (NI near the phi3 axis, where no
+  /// constant input gives a box that meets the axis a negative Dini derivative). -inf, the
+  /// default, when the model has none; the decay search then uses constant inputs per box only.
+  virtual double DecayRateLowerBound(const IVec& box) const;
   /// Enclosure of {D_{f(x,u)} L(x) : x in box, u in ubox} (lower Dini derivative along f).
   /// The default combines EncloseGradients and F; models may override with tighter forms.
   virtual Interval EncloseDini(const IVec& box, const IVec& ubox) const;

@@ -44,6 +44,48 @@ IVec GradientHull(const Problem& p, const IVec& box) {
   return h;
 }
 
+/// Double estimate of the farthest point of {L <= tau} near x0 (with L(x0) <= tau): along a ray
+/// of direction d, the crossing r(d) in [0, rmax] found by bisection (L(r d) <= tau below it),
+/// maximised over d by a shrinking random local search; returns r(d) d for the best d. A
+/// candidate for the Sstar test, which then certifies or refutes it; never a bound by itself.
+Vec SublevelFarPoint(const Problem& p, const Vec& x0, double tau, double rmax) {
+  const double r0 = x0.norm();
+  if (!(r0 > 0.0) || !(p.L(x0) <= tau) || !(rmax > r0)) return x0;
+  const auto crossing = [&](const Vec& d) {
+    double lo = 0.0, hi = rmax;
+    if (p.L(rmax * d) <= tau) return rmax;
+    for (int it = 0; it < 60 && hi - lo > 1e-15 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (p.L(mid * d) <= tau) lo = mid;
+      else hi = mid;
+    }
+    return lo;
+  };
+  std::mt19937_64 gen(kSstarEstimateSeed);
+  std::normal_distribution<double> n01;
+  Vec d = x0 / r0;
+  double best = crossing(d);
+  double step = 0.1;
+  int fails = 0;
+  for (int it = 0; it < 2000 && step > 1e-10; ++it) {
+    Vec e = d;
+    for (int i = 0; i < e.size(); ++i) e[i] += step * n01(gen);
+    const double ne = e.norm();
+    if (!(ne > 0.0)) continue;
+    e /= ne;
+    const double r = crossing(e);
+    if (r > best) {
+      best = r;
+      d = e;
+      fails = 0;
+    } else if (++fails >= 2 * static_cast<int>(d.size())) {
+      step *= 0.5;
+      fails = 0;
+    }
+  }
+  return best * d;
+}
+
 Objective LObjective(const Problem& p) {
   Objective f;
   f.enclose = [&p](const IVec& b) { return p.EncloseL(b); };
@@ -233,6 +275,33 @@ Interval SpectralNormBound(const IMat& J) {
   return HullOf(std::min(lower, upper), upper);
 }
 
+BnbResult EncloseLipf(const Problem& p, double R, const BnbOptions& options, bool* u_independent) {
+  const int n = p.n();
+  // When the interval Jacobian over the whole ball does not change between all of U and the
+  // centre of U, df/dx does not depend on u (ENDI, E1-E4): bisecting U would only multiply the
+  // boxes. The search then runs over the ball alone with U kept whole in every evaluation
+  // (rigorous in either case; only the choice of the bisected coordinates depends on this test).
+  const IVec Ub = InputBox(p);
+  IVec Uc(p.m());
+  for (int j = 0; j < p.m(); ++j) Uc[j] = Interval(Mid(Ub[j]));
+  const IVec ball = Region::Ball(n, R).box;
+  const IMat Jall = p.JacobianFx(ball, Ub), Jmid = p.JacobianFx(ball, Uc);
+  bool u_free = Jall.rows() == Jmid.rows() && Jall.cols() == Jmid.cols();
+  for (int i = 0; u_free && i < Jall.rows(); ++i)
+    for (int j = 0; u_free && j < Jall.cols(); ++j)
+      u_free = Jall(i, j).lower() == Jmid(i, j).lower() && Jall(i, j).upper() == Jmid(i, j).upper();
+  if (u_independent) *u_independent = u_free;
+  Objective f;
+  if (u_free) {
+    f.enclose = [&p, Ub](const IVec& b) { return SpectralNormBound(p.JacobianFx(b, Ub)); };
+  } else {
+    f.enclose = [&p, n](const IVec& b) {
+      return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
+    };
+  }
+  return Maximize(f, u_free ? Region::Ball(n, R) : Region::Ball(n, R, p.input_box()), options);
+}
+
 Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   const IVec U = InputBox(p);
   const Interval all = p.EncloseDini(box, U);
@@ -240,7 +309,8 @@ Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   const double w_upper = -all.lower();
   Vec c(box.size());
   for (int i = 0; i < box.size(); ++i) c[i] = Mid(box[i]);
-  double w_lower = -kInf;
+  double w_lower = p.DecayRateLowerBound(box);
+  if (std::isnan(w_lower)) w_lower = -kInf;
   for (const Vec& u : DecayInputCandidates(p, c)) {
     const Interval d = p.EncloseDini(box, PointBox(u));
     if (!IsEmpty(d)) w_lower = std::max(w_lower, -d.upper());
@@ -327,11 +397,16 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
     const double phase_end = Now() + sstar_share;
+    std::optional<Vec> below;  // a point found with L <= tau (witness of a refuted shell)
     const auto shell_above = [&](double R) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
       bo.threshold = tau;
+      bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold shell
       const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
       Absorb(Q.Sstar, r);
+      if (r.witness && r.witness_value.upper() <= tau &&
+          (!below || r.witness->norm() > below->norm()))
+        below = r.witness;
       return r.enclosure.lower() > tau && !r.nan_seen;
     };
     double R_fail = o.S.lower();
@@ -342,6 +417,18 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         break;
       }
       R_fail = R;
+    }
+    // Guess and verify: the double estimate of the sublevel radius from the best point below tau,
+    // raised by half the tolerance, is usually certified at once, which saves the many
+    // bisection steps whose shells lie just above the true radius (the costly ones).
+    if (std::isfinite(R_ok) && below && Now() < phase_end) {
+      const Vec far = SublevelFarPoint(p, *below, tau, R_ok);
+      const double guess = far.norm() * (1.0 + 0.5 * o.tol);
+      if (guess > R_fail && guess < R_ok && shell_above(guess)) R_ok = guess;
+      Interval q(0.0);
+      for (int i = 0; i < n; ++i) q += Square(Interval(far[i]));
+      const double r_far = sqrt(q).lower();
+      if (r_far > R_fail && r_far < R_ok && p.EncloseL(PointBox(far)).upper() <= tau) R_fail = r_far;
     }
     while (std::isfinite(R_ok) && R_ok - R_fail > o.tol * R_ok && Now() < phase_end) {
       const double mid = 0.5 * (R_fail + R_ok);
@@ -380,19 +467,29 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const double lipl_share = deadline_share(0.08);
   if (have_Rc) {
     Objective f;
-    f.enclose = [&p](const IVec& b) {
-      const std::vector<IVec> gs = p.EncloseGradients(b);
-      double lo = kInf, hi = -kInf;
-      for (const IVec& g : gs) {
+    f.enclose = [&p](const IVec& b) { return p.EncloseGradientNorm(b); };
+    // Centred form where L is smooth with a Hessian: grad |g| = H g / |g| (second-order bounds at
+    // the boundary sphere, where the maximiser set of E4's |grad L| = 2|x| is a whole circle).
+    if (p.EncloseHessian(Region::Ball(n, Q.Rc).box)) {
+      f.gradient = [&p, n](const IVec& b) -> IVec {
+        const std::optional<IMat> H = p.EncloseHessian(b);
+        const std::vector<IVec> gs = p.EncloseGradients(b);
+        if (!H || gs.size() != 1) return IVec();
+        const IVec& g = gs.front();
         Interval q(0.0);
-        for (int i = 0; i < g.size(); ++i) q += Square(g[i]);
+        for (int i = 0; i < n; ++i) q += Square(g[i]);
         const Interval nrm = sqrt(q);
-        if (IsEmpty(nrm)) return Interval::empty();
-        lo = std::min(lo, nrm.lower());
-        hi = std::max(hi, nrm.upper());
-      }
-      return HullOf(lo, hi);
-    };
+        if (!(nrm.lower() > 0.0)) return IVec();
+        IVec r(n);
+        for (int i = 0; i < n; ++i) {
+          Interval s(0.0);
+          for (int j = 0; j < n; ++j) s += (*H)(i, j) * g[j];
+          r[i] = s / nrm;
+        }
+        return r;
+      };
+      Q.LipL.note += "; centred form with the Hessian of L";
+    }
     const BnbResult r = Maximize(f, Region::Ball(n, Q.Rc), SearchOptions(o, lipl_share, "LipL"));
     Absorb(Q.LipL, r);
     Q.LipL.enclosure = r.enclosure;
@@ -406,30 +503,9 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
   const double lipf_share = deadline_share(0.05);
   if (have_Rc) {
-    // When the interval Jacobian over the whole ball does not change between all of U and the
-    // centre of U, df/dx does not depend on u (ENDI, E1-E4): bisecting U would only multiply the
-    // boxes. The search then runs over the ball alone with U kept whole in every evaluation
-    // (rigorous in either case; only the choice of the bisected coordinates depends on this test).
-    const IVec Ub = InputBox(p);
-    IVec Uc(p.m());
-    for (int j = 0; j < p.m(); ++j) Uc[j] = Interval(Mid(Ub[j]));
-    const IVec ball = Region::Ball(n, Q.Rc).box;
-    const IMat Jall = p.JacobianFx(ball, Ub), Jmid = p.JacobianFx(ball, Uc);
-    bool u_free = Jall.rows() == Jmid.rows() && Jall.cols() == Jmid.cols();
-    for (int i = 0; u_free && i < Jall.rows(); ++i)
-      for (int j = 0; u_free && j < Jall.cols(); ++j)
-        u_free = Jall(i, j).lower() == Jmid(i, j).lower() && Jall(i, j).upper() == Jmid(i, j).upper();
-    Objective f;
-    if (u_free) {
-      f.enclose = [&p, Ub](const IVec& b) { return SpectralNormBound(p.JacobianFx(b, Ub)); };
-      Q.Lipf.note += " (df/dx found independent of u: U kept whole, not bisected)";
-    } else {
-      f.enclose = [&p, n](const IVec& b) {
-        return SpectralNormBound(p.JacobianFx(b.head(n), b.tail(b.size() - n)));
-      };
-    }
-    const BnbResult r = Maximize(f, u_free ? Region::Ball(n, Q.Rc) : Region::Ball(n, Q.Rc, U),
-                                 SearchOptions(o, lipf_share, "Lipf"));
+    bool u_free = false;
+    const BnbResult r = EncloseLipf(p, Q.Rc, SearchOptions(o, lipf_share, "Lipf"), &u_free);
+    if (u_free) Q.Lipf.note += " (df/dx found independent of u: U kept whole, not bisected)";
     Absorb(Q.Lipf, r);
     Q.Lipf.enclosure = r.enclosure;
     Q.Lipf.witness = r.witness;
@@ -449,6 +525,28 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       for (int i = 0; i < v.size(); ++i) q += Square(v[i]);
       return sqrt(q);
     };
+    // Centred form when df/du is available: grad |f| = (Jx^T f, Ju^T f) / |f|.
+    if (p.JacobianFu(Region::Ball(n, Q.Rc).box, InputBox(p))) {
+      f.gradient = [&p, n](const IVec& b) -> IVec {
+        const IVec x = b.head(n), u = b.tail(b.size() - n);
+        const std::optional<IMat> Ju = p.JacobianFu(x, u);
+        if (!Ju) return IVec();
+        const IVec v = p.F(x, u);
+        const IMat Jx = p.JacobianFx(x, u);
+        Interval q(0.0);
+        for (int i = 0; i < v.size(); ++i) q += Square(v[i]);
+        const Interval nrm = sqrt(q);
+        if (!(nrm.lower() > 0.0)) return IVec();
+        IVec r(b.size());
+        for (int j = 0; j < b.size(); ++j) {
+          Interval s(0.0);
+          for (int i = 0; i < n; ++i) s += (j < n ? Jx(i, j) : (*Ju)(i, j - n)) * v[i];
+          r[j] = s / nrm;
+        }
+        return r;
+      };
+      Q.Mtilde.note += " (centred form with df/dx and df/du)";
+    }
     const BnbResult r =
         Maximize(f, Region::Ball(n, Q.Rc, U), SearchOptions(o, mtilde_share, "Mtilde"));
     Absorb(Q.Mtilde, r);
@@ -489,6 +587,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const auto ball_below = [&](double rho) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "sstar");
       bo.threshold = tau;
+      bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold ball
       const BnbResult r = Maximize(Lobj, Region::Ball(n, rho), bo);
       Absorb(Q.sstar, r);
       return r.enclosure.upper() < tau && !r.nan_seen;

@@ -85,6 +85,8 @@ struct QuantityOptions {
 /// search on shat/2 <= |x| <= S and the sampling pass of the wbar phase. Reported in provenance.
 inline constexpr unsigned long long kEarlySearchSeed = 20250315;
 inline constexpr unsigned long long kWbarSamplingSeed = 20250314;
+/// Seed of the double local search that proposes the Sstar radius to certify (a candidate only).
+inline constexpr unsigned long long kSstarEstimateSeed = 20250316;
 
 /// All quantities of theory.md 2.2 plus the search facts.
 struct Quantities {
@@ -103,6 +105,12 @@ struct Quantities {
 /// lower = best |J v| / |v| over a power-iteration vector and the unit vectors; upper = min of the
 /// Frobenius norm, Gershgorin on J^T J and Collatz-Wielandt on |J|^T |J|.
 Interval SpectralNormBound(const IMat& J);
+
+/// Enclosure of Lipf(B_R) = sup over |x| <= R, u in U of the spectral norm of df/dx (the Lipf
+/// search of ComputeQuantities). When the interval Jacobian over the whole ball is the same for
+/// all of U and for the centre of U, df/dx does not depend on u and only the ball is bisected
+/// (`u_independent` reports it).
+BnbResult EncloseLipf(const Problem& p, double R, const BnbOptions& options, bool* u_independent = nullptr);
 
 /// Enclosure of {w(x) : x in box} with w(x) = -min_{u in U} D_{f(x,u)} L(x) (see the file comment).
 Interval EncloseDecayRate(const Problem& p, const IVec& box);

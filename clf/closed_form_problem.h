@@ -19,6 +19,8 @@
 /// E3 both give w(0) = 0).
 
 #include <array>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,6 +69,43 @@ class ClosedFormProblem : public bounds::Problem {
       for (int c = 0; c < kN; ++c) J(r, c) = f[r].d[c];
     return J;
   }
+  std::optional<bounds::IMat> JacobianFu(const bounds::IVec& x, const bounds::IVec& u) const override {
+    using D = bounds::Dual<bounds::Interval, kM>;
+    std::array<D, kN> xd;
+    std::array<D, kM> ud;
+    for (int i = 0; i < kN; ++i) xd[i] = D(x[i]);
+    for (int j = 0; j < kM; ++j) ud[j] = D::Variable(u[j], j);
+    const auto f = Model::template F<D>(xd, ud);
+    bounds::IMat J(kN, kM);
+    for (int r = 0; r < kN; ++r)
+      for (int c = 0; c < kM; ++c) J(r, c) = f[r].d[c];
+    return J;
+  }
+  /// The Hessian by second-order forward differentiation (a dual over the interval dual), for
+  /// models that declare `static constexpr bool kSmoothL = true` (L is C^2 everywhere: no abs,
+  /// min, max or sqrt of a quantity that may vanish); nullopt for the others.
+  std::optional<bounds::IMat> EncloseHessian(const bounds::IVec& box) const override {
+    if constexpr (HasSmoothL()) {
+      using D1 = bounds::Dual<bounds::FastInterval, kN>;
+      using D2 = bounds::Dual<D1, kN>;
+      bounds::UpwardScope upward;
+      std::array<D2, kN> xd;
+      for (int i = 0; i < kN; ++i) {
+        const D1 xi = D1::Variable(bounds::ToFast(box[i]), i);
+        xd[i] = D2::Variable(xi, i);
+      }
+      const D2 l = Model::template L<D2>(xd);
+      bounds::IMat H(kN, kN);
+      for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j) H(i, j) = bounds::ToInterval(l.d[i].d[j]);
+      for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j)
+          if (!bounds::IsFinite(H(i, j))) return std::nullopt;
+      return H;
+    } else {
+      return std::nullopt;
+    }
+  }
   bounds::Mat InputMatrix(const bounds::Vec& x) const override {
     if (!control_affine_) return bounds::Problem::InputMatrix(x);
     using D = bounds::Dual<double, kM>;
@@ -92,18 +131,27 @@ class ClosedFormProblem : public bounds::Problem {
   }
   double L(const bounds::Vec& x) const override { return Model::template L<double>(Arr<double, kN>(x)); }
 
-  /// Natural enclosure intersected with the mean-value form L(xm) + grad(X) . (X - xm).
+  /// Natural enclosure intersected with the mean-value form L(xm) + grad(X) . (X - xm), in
+  /// FastInterval inside one UpwardScope.
   bounds::Interval EncloseL(const bounds::IVec& box) const override {
-    const bounds::Interval natural = Model::template L<bounds::Interval>(Arr<bounds::Interval, kN>(box));
-    if (bounds::IsEmpty(natural)) return natural;
-    bounds::IVec mid(kN);
-    for (int i = 0; i < kN; ++i) mid[i] = bounds::Interval(bounds::Mid(box[i]));
-    bounds::Interval mv = Model::template L<bounds::Interval>(Arr<bounds::Interval, kN>(mid));
+    using bounds::FastInterval;
     const bounds::IVec g = GradientOver(box);
-    for (int i = 0; i < kN; ++i) mv += g[i] * (box[i] - mid[i]);
-    if (!bounds::IsFinite(mv)) return natural;
+    bounds::UpwardScope upward;
+    std::array<FastInterval, kN> xb, xm;
+    for (int i = 0; i < kN; ++i) {
+      if (box.size() != kN)
+        throw std::invalid_argument("box of dimension " + std::to_string(box.size()) + ", expected " +
+                                    std::to_string(kN));
+      xb[i] = bounds::ToFast(box[i]);
+      xm[i] = FastInterval(bounds::Mid(box[i]));
+    }
+    const FastInterval natural = Model::template L<FastInterval>(xb);
+    if (bounds::IsEmpty(natural)) return bounds::Interval::empty();
+    FastInterval mv = Model::template L<FastInterval>(xm);
+    for (int i = 0; i < kN; ++i) mv += bounds::ToFast(g[i]) * (xb[i] - xm[i]);
+    if (!bounds::IsFinite(mv)) return bounds::ToInterval(natural);
     const double lo = std::max(natural.lower(), mv.lower()), hi = std::min(natural.upper(), mv.upper());
-    return lo <= hi ? bounds::Interval(lo, hi) : natural;
+    return lo <= hi ? bounds::Interval(lo, hi) : bounds::ToInterval(natural);
   }
   std::vector<bounds::IVec> EncloseGradients(const bounds::IVec& box) const override {
     return {GradientOver(box)};
@@ -120,6 +168,11 @@ class ClosedFormProblem : public bounds::Problem {
     bounds::IVec g(kN);
     for (int i = 0; i < kN; ++i) g[i] = bounds::ToInterval(l.d[i]);
     return g;
+  }
+
+  static constexpr bool HasSmoothL() {
+    if constexpr (requires { Model::kSmoothL; }) return Model::kSmoothL;
+    else return false;
   }
 
   template <typename T, int K, typename V>

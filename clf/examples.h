@@ -17,6 +17,7 @@ namespace fbv::clf {
 
 /// Models written once over the scalar.
 struct E1Model {
+  static constexpr bool kSmoothL = true;  ///< L = |x|^2 (ClosedFormProblem::EncloseHessian)
   static constexpr int kN = 1, kM = 1;
   template <typename T>
   static std::array<T, 1> F(const std::array<T, 1>&, const std::array<T, 1>& u) { return {u[0]}; }
@@ -24,6 +25,7 @@ struct E1Model {
   static T L(const std::array<T, 1>& x) { using bounds::Square; if constexpr (std::is_same_v<T, double>) return x[0] * x[0]; else return Square(x[0]); }
 };
 struct E2Model {
+  static constexpr bool kSmoothL = true;  ///< L = |x|^2 (ClosedFormProblem::EncloseHessian)
   static constexpr int kN = 1, kM = 1;
   template <typename T>
   static std::array<T, 1> F(const std::array<T, 1>& x, const std::array<T, 1>& u) { return {x[0] / T(2.0) + u[0]}; }
@@ -38,6 +40,7 @@ struct E3Model {
   static T L(const std::array<T, 1>& x) { using std::abs; return abs(x[0]); }
 };
 struct E4Model {
+  static constexpr bool kSmoothL = true;  ///< L = |x|^2 (ClosedFormProblem::EncloseHessian)
   static constexpr int kN = 2, kM = 2;
   template <typename T>
   static std::array<T, 2> F(const std::array<T, 2>& x, const std::array<T, 2>& u) { return {x[1] + u[0], u[1] - x[0]}; }

@@ -1,6 +1,7 @@
 #include "clf/ni_problem.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace fbv::clf {
@@ -61,21 +62,47 @@ bounds::ClfPoint NiProblem::EvalL(const Vec& x) const {
 }
 
 IVec NiProblem::GradientOver(const IVec& box) const {
-  using boost::numeric::intersect;
-  const Interval unit(-1.0, 1.0);
-  const Interval rho = sqrt(bounds::Square(box[0]) + bounds::Square(box[1]));
-  Interval u1 = unit, u2 = unit;
+  using bounds::FastInterval;
+  bounds::UpwardScope upward;
+  const FastInterval unit(-1.0, 1.0);
+  const FastInterval x0 = bounds::ToFast(box[0]), x1 = bounds::ToFast(box[1]), x2 = bounds::ToFast(box[2]);
+  const FastInterval rho = sqrt(bounds::Square(x0) + bounds::Square(x1));
+  FastInterval u1 = unit, u2 = unit;
   if (rho.lower() > 0.0) {
-    u1 = intersect(box[0] / rho, unit);
-    u2 = intersect(box[1] / rho, unit);
+    u1 = boost::numeric::intersect(x0 / rho, unit);
+    u2 = boost::numeric::intersect(x1 / rho, unit);
   }
-  const Interval sigma = box[2].lower() > 0.0 ? Interval(1.0) : (box[2].upper() < 0.0 ? Interval(-1.0) : unit);
-  const Interval a3 = abs(box[2]);
+  const FastInterval sigma =
+      x2.lower() > 0.0 ? FastInterval(1.0) : (x2.upper() < 0.0 ? FastInterval(-1.0) : unit);
+  const FastInterval a3 = abs(x2);
   IVec g(3);
-  g[0] = Interval(2.0) * box[0] - Interval(2.0) * a3 * u1;
-  g[1] = Interval(2.0) * box[1] - Interval(2.0) * a3 * u2;
-  g[2] = Interval(4.0) * box[2] - Interval(2.0) * rho * sigma;
+  g[0] = bounds::ToInterval(FastInterval(2.0) * x0 - FastInterval(2.0) * a3 * u1);
+  g[1] = bounds::ToInterval(FastInterval(2.0) * x1 - FastInterval(2.0) * a3 * u2);
+  g[2] = bounds::ToInterval(FastInterval(4.0) * x2 - FastInterval(2.0) * rho * sigma);
   return g;
+}
+
+// At smooth points |grad LTilde|^2 = 4 (rho - |phi3|)^2 + (4 |phi3| - 2 rho)^2 (= 4 (2 rho^2 -
+// 6 rho |phi3| + 5 phi3^2), theory.md 6.2). The expression is continuous, so it is also the squared
+// norm of every limiting gradient at the kinks (phi3 = 0 or rho = 0), and the Clarke gradient, their
+// convex hull, has no element of larger norm. Each square is enclosed tightly, so boxes at the
+// maximiser rho = 0, |phi3| = R get a second-order bound.
+Interval NiProblem::EncloseGradientNorm(const IVec& box) const {
+  using F = bounds::FastInterval;
+  bounds::UpwardScope upward;
+  const F rho = sqrt(bounds::Square(bounds::ToFast(box[0])) + bounds::Square(bounds::ToFast(box[1])));
+  const F a3 = abs(bounds::ToFast(box[2]));
+  const F q = F(4.0) * bounds::Square(rho - a3) + bounds::Square(F(4.0) * a3 - F(2.0) * rho);
+  return bounds::ToInterval(sqrt(q));
+}
+
+double NiProblem::DecayRateLowerBound(const IVec& box) const {
+  using F = bounds::FastInterval;
+  bounds::UpwardScope upward;
+  const F rho = sqrt(bounds::Square(bounds::ToFast(box[0])) + bounds::Square(bounds::ToFast(box[1])));
+  const F a3 = abs(bounds::ToFast(box[2]));
+  const F w = F(2.0) * sqrt(bounds::Square(rho - a3) + bounds::Square(rho * (F(2.0) * a3 - rho)));
+  return bounds::IsEmpty(w) ? -std::numeric_limits<double>::infinity() : w.lower();
 }
 
 namespace {

@@ -63,6 +63,14 @@ class NiProblem : public ClosedFormProblem<NiModel> {
   NiProblem(std::string name, bounds::ProblemDefaults defaults);
   /// Value, lambda minimisers (lambda_NI or the kink representatives) and active gradients.
   bounds::ClfPoint EvalL(const bounds::Vec& x) const override;
+  /// |grad LTilde| in closed form (see the .cc): the norm of every limiting gradient, also at the
+  /// kinks, so that LipL needs no gradient box per angle sector where boxes meet the phi3 axis.
+  bounds::Interval EncloseGradientNorm(const bounds::IVec& box) const override;
+  /// The lower end of theory.md's w_NI = 2 sqrt((rho - |phi3|)^2 + rho^2 (2|phi3| - rho)^2) over
+  /// the box: the decay of the feedback u(x) = -c(x) / |c(x)| (c of theory.md 6.2), which lies in
+  /// U and gives D_{f(x,u)} LTilde = -|c| = -w_NI at smooth points, and at most that at the
+  /// concave kinks (theory.md 6.2), so that w >= w_NI everywhere.
+  double DecayRateLowerBound(const bounds::IVec& box) const override;
 
  protected:
   bounds::IVec GradientOver(const bounds::IVec& box) const override;

@@ -139,6 +139,7 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
   full.tolerances["min_box_width"] = bounds::BnbOptions{}.min_width;
   full.seeds["early_counterexample_search"] = bounds::kEarlySearchSeed;
   full.seeds["wbar_candidate_sampling"] = bounds::kWbarSamplingSeed;
+  full.seeds["sstar_radius_estimate"] = bounds::kSstarEstimateSeed;
   j["provenance"] = ProvenanceJson(full);
   j["provenance"]["certify_seconds"] = r.seconds;
   json problems = json::array();

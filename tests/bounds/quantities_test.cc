@@ -42,11 +42,8 @@ struct Expected {
   double Lhat, Sstar, Lhatstar, LipL, Lipf, lhat, sstar, wbar, Mtilde;
 };
 
-// lip_rel: LipL has only the natural form (no second derivatives in bounds::Problem), so its
-// convergence is first order where the maximiser set is a whole sphere (E4); sup_rel: Lhatstar
-// and Mtilde over 2-D and 4-D regions.
-void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8, double lip_rel = 1e-5,
-              double sup_rel = 1e-6) {
+// Every rigorous end within 1e-6 relative of theory.md's exact value (Tight's default).
+void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8) {
   const Quantities q = ComputeQuantities(p, SeedExampleOptions(tol));
   for (const Quantity* x : q.All())
     std::printf("%-9s [%.17g, %.17g] %ld boxes %.3f s %s\n", x->name.c_str(), x->enclosure.lower(),
@@ -55,8 +52,8 @@ void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8, double lip
   EXPECT_TRUE(Contains(q.Lhat, e.Lhat));
   EXPECT_TRUE(Contains(q.Mtilde, e.Mtilde) || q.Mtilde.enclosure.lower() > e.Mtilde);
   EXPECT_TRUE(Tight(q.Sstar, e.Sstar));
-  EXPECT_TRUE(Tight(q.Lhatstar, e.Lhatstar, sup_rel));
-  EXPECT_TRUE(Tight(q.LipL, e.LipL, lip_rel));
+  EXPECT_TRUE(Tight(q.Lhatstar, e.Lhatstar));
+  EXPECT_TRUE(Tight(q.LipL, e.LipL));
   if (e.Lipf == 0.0) {
     EXPECT_EQ(q.Lipf.enclosure.upper(), 0.0);
   } else {
@@ -66,7 +63,7 @@ void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8, double lip
   EXPECT_TRUE(Tight(q.lhat, e.lhat));
   EXPECT_TRUE(Tight(q.sstar, e.sstar));
   EXPECT_TRUE(Tight(q.wbar, e.wbar));
-  EXPECT_TRUE(Tight(q.Mtilde, e.Mtilde, sup_rel));
+  EXPECT_TRUE(Tight(q.Mtilde, e.Mtilde));
   EXPECT_FALSE(q.violation.has_value());
   EXPECT_TRUE(q.problems.empty()) << q.problems.front();
 }
@@ -84,7 +81,7 @@ TEST(QuantitiesTest, E3MatchesTheorySection8) {
 }
 
 TEST(QuantitiesTest, E4MatchesTheorySection8) {
-  CheckAll(*test::MakeE4(), {1, 1, 1, 2, 1, 0.09, 0.15, 0.15, 1 + std::sqrt(2.0)}, 1e-7, 5e-4, 1e-5);
+  CheckAll(*test::MakeE4(), {1, 1, 1, 2, 1, 0.09, 0.15, 0.15, 1 + std::sqrt(2.0)}, 1e-7);
 }
 
 TEST(QuantitiesTest, PlantedViolationIsFoundAndRechecked) {

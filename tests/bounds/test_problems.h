@@ -3,6 +3,7 @@
 // and a planted decay violation. Each is f(x, u) with its Jacobian and a smooth or |x| CLF.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bounds/problem.h"
@@ -24,6 +25,8 @@ class CallbackProblem : public Problem {
   std::function<Vec(const Vec&)> grad_;
   std::function<Interval(const IVec&)> Li_;
   std::function<IVec(const IVec&)> gradi_;
+  std::function<IMat(const IVec&)> hessi_;                 // optional: Hessian of a smooth L
+  std::function<IMat(const IVec&, const IVec&)> jacu_;     // optional: df/du
 
   std::string name() const override { return name_; }
   std::string description() const override { return "test problem " + name_; }
@@ -44,6 +47,14 @@ class CallbackProblem : public Problem {
   }
   Interval EncloseL(const IVec& box) const override { return Li_(box); }
   std::vector<IVec> EncloseGradients(const IVec& box) const override { return {gradi_(box)}; }
+  std::optional<IMat> EncloseHessian(const IVec& box) const override {
+    if (!hessi_) return std::nullopt;
+    return hessi_(box);
+  }
+  std::optional<IMat> JacobianFu(const IVec& x, const IVec& u) const override {
+    if (!jacu_) return std::nullopt;
+    return jacu_(x, u);
+  }
 };
 
 inline Interval SumSq(const IVec& x) {
@@ -58,6 +69,12 @@ inline void SetSquaredNormClf(CallbackProblem& p) {
   p.grad_ = [](const Vec& x) -> Vec { return 2.0 * x; };
   p.Li_ = [](const IVec& x) { return SumSq(x); };
   p.gradi_ = [](const IVec& x) -> IVec { return Interval(2.0) * x; };
+  p.hessi_ = [](const IVec& x) -> IMat {
+    const int n = static_cast<int>(x.size());
+    IMat H = IMat::Constant(n, n, Interval(0.0));
+    for (int i = 0; i < n; ++i) H(i, i) = Interval(2.0);
+    return H;
+  };
 }
 
 /// E1 (a = 0) or E2 (a = 1/2): x' = a x + u, U = [-1, 1], L = x^2.
@@ -76,6 +93,7 @@ inline std::unique_ptr<CallbackProblem> MakeScalarLinear(double a, const std::st
 /// E3: x' = u, U = [-1, 1], L = |x| (Clarke gradient [-1, 1] at 0).
 inline std::unique_ptr<CallbackProblem> MakeE3() {
   auto p = MakeScalarLinear(0.0, "e3");
+  p->hessi_ = nullptr;  // L = |x| is not twice differentiable at 0
   p->L_ = [](const Vec& x) { return std::abs(x[0]); };
   p->grad_ = [](const Vec& x) -> Vec { return Vec::Constant(1, x[0] >= 0 ? 1.0 : -1.0); };
   p->Li_ = [](const IVec& x) { return abs(x[0]); };
@@ -108,6 +126,11 @@ inline std::unique_ptr<CallbackProblem> MakeE4() {
     return J;
   };
   p->G_ = [](const Vec&) { return Mat::Identity(2, 2); };
+  p->jacu_ = [](const IVec&, const IVec&) {
+    IMat J(2, 2);
+    J << Interval(1.0), Interval(0.0), Interval(0.0), Interval(1.0);
+    return J;
+  };
   SetSquaredNormClf(*p);
   return p;
 }
