@@ -123,7 +123,6 @@ const GccJit& LoadGccJit() {
 
 /// The host functions the interpreter calls (same symbols, hence the same results).
 using Unary = double (*)(double);
-using SinCosFn = void (*)(double, double*, double*);
 
 /// Emits the two functions of one program into a libgccjit context.
 class Emitter {
