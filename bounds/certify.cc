@@ -374,9 +374,19 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
     }
   }
   if (!out.S_max) {
-    out.reason = "no S in (s, " + std::to_string(S0) + "] certified within the budget; the smallest S tried (" +
-                 std::to_string(out.trials.back().S) + ") gave " + ToString(out.trials.back().verdict) + " (" +
-                 out.trials.back().reason + ")";
+    bool all_refuted = !out.trials.empty();
+    for (const FindSTrial& t : out.trials) all_refuted = all_refuted && t.verdict == Verdict::kRefuted;
+    if (all_refuted) {
+      // Every radius tried has a re-checked counterexample in its decay annulus: no budget helps.
+      out.reason = "every S tried in (s, " + std::to_string(S0) + "] is REFUTED, down to S = " +
+                   std::to_string(out.trials.back().S) + " (" + out.trials.back().reason +
+                   "): the counterexamples lie in the decay annulus of every certificate with this s "
+                   "(S must exceed s = " + std::to_string(s) + "; a smaller --s may admit one)";
+    } else {
+      out.reason = "no S in (s, " + std::to_string(S0) + "] certified within the budget; the smallest S tried (" +
+                   std::to_string(out.trials.back().S) + ") gave " + ToString(out.trials.back().verdict) +
+                   " (" + out.trials.back().reason + ")";
+    }
   } else {
     out.reason = std::isfinite(hi) ? "bracket [" + std::to_string(lo) + ", " + std::to_string(hi) + ")"
                                    : "certified up to the largest S tried";

@@ -302,6 +302,46 @@ BnbResult EncloseLipf(const Problem& p, double R, const BnbOptions& options, boo
   return Maximize(f, u_free ? Region::Ball(n, R) : Region::Ball(n, R, p.input_box()), options);
 }
 
+double SstarLowerBound(const Problem& p, double S, double seconds) {
+  const int n = p.n();
+  const double end = Now() + seconds;
+  std::mt19937_64 gen(kEarlySearchSeed + 1);
+  std::normal_distribution<double> n01;
+  const auto direction = [&] {
+    Vec d(n);
+    do {
+      for (int i = 0; i < n; ++i) d[i] = n01(gen);
+    } while (!(d.norm() > 0.0));
+    return Vec(d / d.norm());
+  };
+  // Lhat >= L at points of the sphere of radius S (and its inside).
+  const Region ball = Region::Ball(n, S);
+  double tau = -kInf;
+  for (int k = 0; k < 50 * n && Now() < end; ++k) {
+    Vec y = direction() * (S * (1.0 - 1e-12));
+    if (!ball.CertainlyContains(y)) continue;
+    tau = std::max(tau, p.EncloseL(PointBox(y)).lower());
+  }
+  if (!std::isfinite(tau)) return S;
+  double best = S;
+  for (int k = 0; k < 20 * n && Now() < end; ++k) {
+    const Vec d = direction();
+    double lo = 0.0, hi = 64.0 * S;
+    if (p.L(hi * d) <= tau) continue;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (p.L(mid * d) <= tau) lo = mid;
+      else hi = mid;
+    }
+    const Vec z = d * (lo * (1.0 - 1e-9));
+    if (!(p.EncloseL(PointBox(z)).upper() <= tau)) continue;
+    Interval q(0.0);
+    for (int i = 0; i < n; ++i) q += Square(Interval(z[i]));
+    best = std::max(best, sqrt(q).lower());
+  }
+  return best;
+}
+
 Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   const IVec U = InputBox(p);
   const Interval all = p.EncloseDini(box, U);
@@ -346,12 +386,19 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const Objective Lobj = LObjective(p);
   const std::vector<Interval> U = p.input_box();
 
-  // 0. Early counterexample search on shat/2 <= |x| <= S, which lies inside the wbar annulus
-  //    sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= S turn out to be.
+  // 0. Early counterexample search on shat/2 <= |x| <= Sstar_lo, which lies inside the wbar
+  //    annulus sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= Sstar_lo >= S turn
+  //    out to be (SstarLowerBound: points certified in the sublevel set {L <= Lhat}).
   double t0 = Now();
   {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
-    const double outer = o.S.lower();
+    const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds);
+    const double outer = std::max(o.S.lower(), Sstar_lo);
+    const std::string why =
+        outer > o.S.lower()
+            ? "shat/2 <= |x| <= " + std::to_string(outer) +
+                  ", a certified lower bound of Sstar (a point of {L <= Lhat} at that norm)"
+            : "shat/2 <= |x| <= S";
     if (inner > 0.0 && inner < outer) {
       const Region early = Region::Annulus(n, inner * (1.0 + 1e-12), outer);
       const double end = Now() + 0.2 * o.budget_seconds;
@@ -366,7 +413,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         x *= (inner + (outer - inner) * u01(gen)) / nx;
         if (!early.CertainlyContains(x)) continue;
         const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-        if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm()};
+        if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
       }
     }
   }
@@ -632,7 +679,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       x *= (inner + (Q.Rc - inner) * u01(gen)) / nx;
       if (!annulus.CertainlyContains(x)) continue;
       const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-      if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm()};
+      if (d.lower() > 0.0)
+        Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), "sstar/2 <= |x| <= Rc"};
     }
     if (!Q.violation) {
       Objective f;
@@ -646,7 +694,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       if (r.witness && r.witness_value.upper() < 0.0) {
         const Interval d = p.EncloseDini(PointBox(*r.witness), InputBox(p));
         if (d.lower() > 0.0)
-          Q.violation = DecayViolation{*r.witness, d, p.EncloseL(PointBox(*r.witness)), r.witness->norm()};
+          Q.violation = DecayViolation{*r.witness, d, p.EncloseL(PointBox(*r.witness)), r.witness->norm(),
+                                       "sstar/2 <= |x| <= Rc"};
       }
     }
     if (Q.violation) {

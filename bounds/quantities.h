@@ -62,6 +62,8 @@ struct DecayViolation {
   Interval min_dini;   ///< enclosure of {D_{f(x,u)} L(x) : u in U}; lower end > 0
   Interval L;          ///< enclosure of L(x)
   double norm = 0.0;
+  /// Why x lies in the decay annulus sstar/2 <= |x| <= Rc of every valid certificate.
+  std::string why_in_annulus;
 };
 
 /// Inputs of ComputeQuantities.
@@ -80,6 +82,12 @@ struct QuantityOptions {
   /// Optional progress reporter (not owned): each search is a phase named after its quantity.
   Progress* progress = nullptr;
 };
+
+/// A rigorous lower bound of Sstar = sup{|x| : L(x) <= Lhat} found before Lhat is enclosed:
+/// Lhat >= the lower end of L at sampled points of B_S, and a point z whose enclosure of L lies
+/// below that value is in the sublevel set, so Sstar >= |z|. Returns S when nothing better is
+/// certified (double search along rays; the bound itself is checked in interval arithmetic).
+double SstarLowerBound(const Problem& p, double S, double seconds);
 
 /// Fixed seeds of the counterexample candidates (double sampling; never evidence): the early
 /// search on shat/2 <= |x| <= S and the sampling pass of the wbar phase. Reported in provenance.

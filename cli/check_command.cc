@@ -97,6 +97,8 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
     out << "  counterexample x = " << Point(r.counterexample->x) << ", |x| = " << FormatUp(r.counterexample->norm, 6)
         << "\n  min over u in U of D_{f(x,u)} L(x) in " << I6(r.counterexample->min_dini)
         << " > 0: no input decreases L there\n";
+    if (!r.counterexample->why_in_annulus.empty())
+      out << "  in the decay annulus of every certificate: " << r.counterexample->why_in_annulus << "\n";
   }
   if (r.certificate.verdict == bounds::Verdict::kCertified)
     out << "  certified: from |x0| <= " << FormatDown(r.S.lower(), 6) << " into |x| <= " << FormatUp(r.s.upper(), 6)

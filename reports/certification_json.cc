@@ -101,6 +101,7 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
                            {"norm", v.norm},
                            {"min_dini", IntervalJson(v.min_dini)},
                            {"L", IntervalJson(v.L)},
+                           {"why_in_annulus", v.why_in_annulus},
                            {"in_sublevel_set_Lhat", r.quantities.Lhat.ok() &&
                                                         v.L.upper() <= r.quantities.Lhat.enclosure.lower()},
                            {"meaning", "every u in U increases L at x: lo of the interval enclosure of "

@@ -136,5 +136,38 @@ TEST(CheckQuantitiesTest, MillionSampledPointsStayInsideCertifiedEnclosures) {
   EXPECT_GE(checked, 1000000);
 }
 
+// SstarLowerBound certifies points of the sublevel set {L <= Lhat}: E4 (L = |x|^2) has Sstar = S
+// exactly, E5 has Sstar = sqrt(3 + sqrt 5) S (theory.md section 8) and its sublevel set reaches
+// far beyond B_S along the minimising ring.
+TEST(CheckQuantitiesTest, SstarLowerBoundStaysBelowTheExactRadius) {
+  const double e4 = SstarLowerBound(*clf::MakeProblem("e4"), 1.0, 2.0);
+  EXPECT_GE(e4, 1.0);
+  EXPECT_LE(e4, 1.0);
+  const double e5 = SstarLowerBound(*clf::MakeProblem("e5"), 1.0, 2.0);
+  EXPECT_LE(e5, 2.288245611);
+  EXPECT_GT(e5, 1.5);
+}
+
+// ENDI below the paper's S: the counterexample lies outside B_S but inside the certified lower
+// bound of Sstar, hence in the decay annulus of every certificate; it is re-checked here.
+TEST(CheckQuantitiesTest, EndiRefutedBelowThePapersSWithACounterexampleBeyondS) {
+  auto p = clf::MakeProblem("endi");
+  CertifyOptions o;
+  o.method = "obc";
+  o.S = Interval(0.42);
+  o.budget_seconds = 8.0;
+  const CertifyResult r = Certify(*p, o);
+  ASSERT_EQ(r.certificate.verdict, Verdict::kRefuted) << r.certificate.reason;
+  ASSERT_TRUE(r.counterexample.has_value());
+  const DecayViolation& v = *r.counterexample;
+  IVec U(2);
+  U << p->input_box()[0], p->input_box()[1];
+  IVec X(5);
+  for (int i = 0; i < 5; ++i) X[i] = Interval(v.x[i]);
+  EXPECT_GT(p->EncloseDini(X, U).lower(), 0.0);
+  EXPECT_GT(v.norm, 0.42);
+  EXPECT_NE(v.why_in_annulus.find("certified lower bound of Sstar"), std::string::npos) << v.why_in_annulus;
+}
+
 }  // namespace
 }  // namespace fbv::bounds
