@@ -234,6 +234,7 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   qo.tol = o.tol;
   qo.parallel = o.parallel;
   qo.progress = o.progress;
+  qo.stop_at_counterexample = o.stop_at_counterexample;
   qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
   r.quantities = ComputeQuantities(p, qo);
   r.phase_seconds = r.quantities.phase_seconds;
@@ -315,6 +316,7 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
   const int planned = std::max(2, max_trials);
   CertifyOptions co = o;
   co.budget_seconds = std::max(0.5, budget_seconds / planned);
+  co.stop_at_counterexample = true;
   const auto trial = [&](double S) {
     co.S = Interval(S);
     if (o.progress) {

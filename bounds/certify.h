@@ -35,6 +35,8 @@ struct CertifyOptions {
   double tol = 1e-3;              ///< relative tolerance of the searches
   double budget_seconds = 8.0;    ///< wall-clock budget of one certification
   bool parallel = true;
+  /// See QuantityOptions::stop_at_counterexample (FindS sets it for its trials).
+  bool stop_at_counterexample = false;
   /// Optional progress reporter (not owned, bounds/progress.h): every branch and bound is a phase
   /// named after its quantity; FindS sets the context "find-S step k/K, S = ..., last VERDICT".
   Progress* progress = nullptr;

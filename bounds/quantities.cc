@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 namespace fbv::bounds {
 
@@ -418,6 +419,24 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     }
   }
   phase("counterexample search", t0);
+  if (o.stop_at_counterexample && Q.violation) {
+    for (auto [q, name, side] : {std::tuple{&Q.Lhat, "Lhat", RigorousSide::kUpper},
+                                 {&Q.Sstar, "Sstar", RigorousSide::kUpper},
+                                 {&Q.Lhatstar, "Lhatstar", RigorousSide::kUpper},
+                                 {&Q.LipL, "LipL", RigorousSide::kUpper},
+                                 {&Q.Lipf, "Lipf", RigorousSide::kUpper},
+                                 {&Q.Mtilde, "Mtilde", RigorousSide::kUpper},
+                                 {&Q.shat, "shat", RigorousSide::kLower},
+                                 {&Q.lhat, "lhat", RigorousSide::kLower},
+                                 {&Q.sstar, "sstar", RigorousSide::kLower}})
+      *q = MakeQuantity(name, side);
+    Q.wbar = MakeQuantity("wbar", RigorousSide::kLower);
+    Q.wbar.witness = Q.violation->x;
+    Q.wbar.enclosure = HullOf(-kInf, -Q.violation->min_dini.lower());
+    Q.wbar.stop = "counterexample";
+    Q.wbar.note = "w(x) <= -lo min_u D at the counterexample (the other quantities were not run)";
+    return Q;
+  }
 
   // 1. Lhat = sup_{|x| <= S} L.
   t0 = Now();

@@ -81,6 +81,9 @@ struct QuantityOptions {
   bool parallel = true;
   /// Optional progress reporter (not owned): each search is a phase named after its quantity.
   Progress* progress = nullptr;
+  /// Return as soon as the early search has found a re-checked counterexample (the later
+  /// quantities are then "not run"). FindS sets it: its REFUTED trials need no enclosures.
+  bool stop_at_counterexample = false;
 };
 
 /// A rigorous lower bound of Sstar = sup{|x| : L(x) <= Lhat} found before Lhat is enclosed:

@@ -91,5 +91,32 @@ TEST(CertifyTest, FindSOnE1FindsACertifiedRadius) {
   EXPECT_EQ(r.at_S_max->certificate.verdict, Verdict::kCertified);
 }
 
+// E2 (x' = x/2 + u, U = [-1, 1], L = x^2): w = 2|x| - x^2 > 0 only for |x| < 2, and the decay
+// annulus reaches Rc = Sstar + ehat + qhat = S + 0.1, so S_max is just below 1.9. Trials above it
+// are REFUTED (re-checked counterexample), trials below CERTIFIED.
+TEST(CertifyTest, FindSOnE2BracketsTheDecayBoundary) {
+  auto p = test::MakeScalarLinear(0.5, "e2");
+  CertifyOptions o = Seed("obc");
+  o.budget_seconds = 3.0;
+  const FindSResult r = FindS(*p, o, 60.0, 12);
+  ASSERT_TRUE(r.S_max.has_value()) << r.reason;
+  EXPECT_GT(*r.S_max, 1.85);
+  EXPECT_LE(*r.S_max, 1.9);
+  ASSERT_TRUE(r.at_S_max.has_value());
+  EXPECT_EQ(r.at_S_max->certificate.verdict, Verdict::kCertified);
+  const Quantity& wbar = r.at_S_max->quantities.wbar;
+  ASSERT_TRUE(wbar.ok());
+  EXPECT_GT(wbar.enclosure.lower(), 0.0);
+  EXPECT_LT(Width(wbar.enclosure), 0.1 * wbar.enclosure.upper());  // the 10 % gap
+  bool refuted_above = false;
+  for (const FindSTrial& t : r.trials) {
+    if (t.S > 1.9 + 1e-9) {
+      EXPECT_EQ(t.verdict, Verdict::kRefuted) << t.S;
+      refuted_above = true;
+    }
+  }
+  EXPECT_TRUE(refuted_above);
+}
+
 }  // namespace
 }  // namespace fbv::bounds

@@ -169,5 +169,20 @@ TEST(CheckQuantitiesTest, EndiRefutedBelowThePapersSWithACounterexampleBeyondS) 
   EXPECT_NE(v.why_in_annulus.find("certified lower bound of Sstar"), std::string::npos) << v.why_in_annulus;
 }
 
+// ENDI with s = 0.4: every S in (s, paper's S] has re-checked counterexamples in its decay
+// annulus, so --find-S certifies none and says why (each REFUTED trial stops at its
+// counterexample: the whole search takes well under a second here).
+TEST(CheckQuantitiesTest, EndiFindSRefutesEveryRadius) {
+  auto p = clf::MakeProblem("endi");
+  CertifyOptions o;
+  o.method = "obc";
+  const FindSResult r = FindS(*p, o, 240.0, 30);
+  EXPECT_FALSE(r.S_max.has_value());
+  ASSERT_GE(r.trials.size(), 5u);
+  for (const FindSTrial& t : r.trials) EXPECT_EQ(t.verdict, Verdict::kRefuted) << t.S;
+  EXPECT_LT(r.trials.back().S, 0.41);
+  EXPECT_NE(r.reason.find("every S tried"), std::string::npos) << r.reason;
+}
+
 }  // namespace
 }  // namespace fbv::bounds
