@@ -395,23 +395,25 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
     const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds);
     const double outer = std::max(o.S.lower(), Sstar_lo);
-    const std::string why =
-        outer > o.S.lower()
-            ? "shat/2 <= |x| <= " + std::to_string(outer) +
-                  ", a certified lower bound of Sstar (a point of {L <= Lhat} at that norm)"
-            : "shat/2 <= |x| <= S";
-    if (inner > 0.0 && inner < outer) {
-      const Region early = Region::Annulus(n, inner * (1.0 + 1e-12), outer);
-      const double end = Now() + 0.2 * o.budget_seconds;
-      std::mt19937_64 gen(kEarlySearchSeed);
-      std::normal_distribution<double> n01;
-      std::uniform_real_distribution<double> u01;
-      for (int k = 0; k < 1000 * n && !Q.violation && Now() < end; ++k) {
+    // First B_S (the counterexample a user expects to see), then out to Sstar_lo.
+    const double end = Now() + 0.2 * o.budget_seconds;
+    std::mt19937_64 gen(kEarlySearchSeed);
+    std::normal_distribution<double> n01;
+    std::uniform_real_distribution<double> u01;
+    for (const auto& [lo, hi] : {std::pair{inner, o.S.lower()}, std::pair{o.S.lower(), outer}}) {
+      if (!(inner > 0.0 && lo < hi) || Q.violation) continue;
+      const std::string why = hi > o.S.lower()
+                                  ? "shat/2 <= |x| <= " + std::to_string(hi) +
+                                        ", a certified lower bound of Sstar (a point of {L <= Lhat} at "
+                                        "that norm)"
+                                  : "shat/2 <= |x| <= S";
+      const Region early = Region::Annulus(n, std::max(lo, inner * (1.0 + 1e-12)), hi);
+      for (int k = 0; k < 500 * n && !Q.violation && Now() < end; ++k) {
         Vec x(n);
         for (int i = 0; i < n; ++i) x[i] = n01(gen);
         const double nx = x.norm();
         if (!(nx > 0.0)) continue;
-        x *= (inner + (outer - inner) * u01(gen)) / nx;
+        x *= (lo + (hi - lo) * u01(gen)) / nx;
         if (!early.CertainlyContains(x)) continue;
         const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
         if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
