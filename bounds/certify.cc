@@ -56,7 +56,8 @@ IVec PointBox(const Vec& x) {
 Interval FiniteStepRate(const Problem& p, const IVec& X, const Interval& delta) {
   Vec c(X.size());
   for (int i = 0; i < X.size(); ++i) c[i] = Mid(X[i]);
-  double best = -kInf;
+  double best = p.FiniteStepRateLowerBound(X, delta);
+  if (std::isnan(best)) best = -kInf;
   for (const Vec& u : DecayInputCandidates(p, c)) {
     const IVec f = p.F(X, PointBox(u));
     IVec Xp(X.size());

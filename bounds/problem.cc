@@ -35,6 +35,10 @@ double Problem::DecayRateLowerBound(const IVec& /*box*/) const {
   return -std::numeric_limits<double>::infinity();
 }
 
+double Problem::FiniteStepRateLowerBound(const IVec& /*box*/, const Interval& /*delta*/) const {
+  return -std::numeric_limits<double>::infinity();
+}
+
 Interval Problem::EncloseDini(const IVec& box, const IVec& ubox) const {
   const IVec f = F(box, ubox);
   const std::vector<IVec> grads = EncloseGradients(box);

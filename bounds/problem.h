@@ -95,6 +95,11 @@ class Problem {
   /// constant input gives a box that meets the axis a negative Dini derivative). -inf, the
   /// default, when the model has none; the decay search then uses constant inputs per box only.
   virtual double DecayRateLowerBound(const IVec& box) const;
+  /// Optional: a rigorous lower bound, over x in the box, of the finite-step decay rate
+  /// max over u in U of -(L(x + delta f(x,u)) - L(x)) / delta for the sampling period `delta`
+  /// (OBC's Assumption 2 check), from a model's feedback and second-order bound. -inf, the
+  /// default, when the model has none.
+  virtual double FiniteStepRateLowerBound(const IVec& box, const Interval& delta) const;
   /// Enclosure of {D_{f(x,u)} L(x) : x in box, u in ubox} (lower Dini derivative along f).
   /// The default combines EncloseGradients and F; models may override with tighter forms.
   virtual Interval EncloseDini(const IVec& box, const IVec& ubox) const;

@@ -105,6 +105,20 @@ double NiProblem::DecayRateLowerBound(const IVec& box) const {
   return bounds::IsEmpty(w) ? -std::numeric_limits<double>::infinity() : w.lower();
 }
 
+// At the kinks the same holds for a suitable minimiser: at phi3 = 0 take lambda = atan2(phi2, phi1),
+// whose c has |c| = 2 rho sqrt(1 + rho^2) = w_NI; on the phi3 axis any lambda, |c| = 2 |phi3| = w_NI.
+double NiProblem::FiniteStepRateLowerBound(const IVec& box, const Interval& delta) const {
+  const double w = DecayRateLowerBound(box);
+  if (!(w > -std::numeric_limits<double>::infinity()) || !(delta.lower() >= 0.0))
+    return -std::numeric_limits<double>::infinity();
+  using F = bounds::FastInterval;
+  bounds::UpwardScope upward;
+  const F rho2 = bounds::Square(bounds::ToFast(box[0])) + bounds::Square(bounds::ToFast(box[1]));
+  const F loss = F(0.5) * bounds::ToFast(delta) * (F(3.0) + sqrt(F(5.0))) * (F(1.0) + rho2);
+  const F r = F(w) - loss;
+  return bounds::IsEmpty(r) ? -std::numeric_limits<double>::infinity() : r.lower();
+}
+
 namespace {
 bounds::ProblemDefaults NiDefaults(double S, double delta) {
   bounds::ProblemDefaults d;

@@ -71,6 +71,12 @@ class NiProblem : public ClosedFormProblem<NiModel> {
   /// U and gives D_{f(x,u)} LTilde = -|c| = -w_NI at smooth points, and at most that at the
   /// concave kinks (theory.md 6.2), so that w >= w_NI everywhere.
   double DecayRateLowerBound(const bounds::IVec& box) const override;
+  /// w_NI's lower end minus delta (3 + sqrt 5)(1 + rho^2) / 2: with lambda* a minimiser at x and
+  /// the same feedback u, L(x + delta f) <= FTilde(x + delta f; lambda*) = L(x) + delta <grad
+  /// FTilde, f> + delta^2 f^T H f / 2 exactly (FTilde is quadratic in phi), <grad FTilde, f> =
+  /// -w_NI, the Hessian's largest eigenvalue is 3 + sqrt 5 for every lambda, and
+  /// |f|^2 <= |u|^2 (1 + rho^2) with |u| = 1 (see the .cc for the kinks).
+  double FiniteStepRateLowerBound(const bounds::IVec& box, const bounds::Interval& delta) const override;
 
  protected:
   bounds::IVec GradientOver(const bounds::IVec& box) const override;

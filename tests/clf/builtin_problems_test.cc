@@ -16,6 +16,7 @@ namespace {
 using bounds::Interval;
 using bounds::IVec;
 using bounds::Vec;
+using bounds::Mat;
 
 Vec V(std::initializer_list<double> v) {
   Vec x(static_cast<int>(v.size()));
@@ -142,6 +143,48 @@ TEST(BuiltinProblemsTest, EnclosuresContainDoubleValuesForEveryBuiltin) {
       }
     }
     EXPECT_EQ(failures, 0) << name;
+  }
+}
+
+// NI's model-specific lower bounds, checked against independent double computations at sampled
+// states (near the phi3 axis and the phi3 = 0 plane too): the exact w = max over u in U of
+// -D_{f(x,u)} L (bang-bang, theory.md 6.2: |c1| + |c2| at smooth points) and the finite-step rate
+// of the best input on a 41 x 41 grid of U plus u = -c/|c|, each at least the certified bound.
+TEST(BuiltinProblemsTest, NiFeedbackBoundsLieBelowTheTrueRates) {
+  auto p = MakeProblem("e5");
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> n01;
+  std::uniform_int_distribution<int> kind(0, 2);
+  for (const double delta : {0.01, 0.1}) {
+    int checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+      Vec x(3);
+      for (int i = 0; i < 3; ++i) x[i] = n01(gen);
+      const int kk = kind(gen);
+      if (kk == 1) x[0] *= 1e-7, x[1] *= 1e-7;  // near the phi3 axis
+      if (kk == 2) x[2] *= 1e-7;                // near the phi3 = 0 plane
+      IVec X(3);
+      for (int i = 0; i < 3; ++i) X[i] = Interval(x[i]);
+      const double L0 = p->L(x);
+      const double rho = std::hypot(x[0], x[1]), a = std::abs(x[2]);
+      const double w_ni = 2 * std::sqrt((rho - a) * (rho - a) + rho * rho * (2 * a - rho) * (2 * a - rho));
+      EXPECT_LE(p->DecayRateLowerBound(X), w_ni * (1 + 1e-12) + 1e-300) << x.transpose();
+      // Best finite-step rate over a grid of U, plus the feedback direction of the bound.
+      double best = -1e300;
+      const auto rate = [&](const Vec& u) { return -(p->L(x + delta * p->F(x, u)) - L0) / delta; };
+      for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j) best = std::max(best, rate(Vec{{-1.0 + i / 20.0, -1.0 + j / 20.0}}));
+      const bounds::ClfPoint cp = p->EvalL(x);
+      for (const Vec& g : cp.active_gradients) {
+        const Mat B = p->InputMatrix(x);
+        Vec c = B.transpose() * g;
+        if (c.norm() > 0) best = std::max(best, rate(Vec(-c / c.norm())));
+      }
+      const double bound = p->FiniteStepRateLowerBound(X, Interval(delta));
+      EXPECT_LE(bound, best + 1e-9 * (1 + std::abs(best))) << x.transpose() << " delta " << delta;
+      if (bound > 0) ++checked;
+    }
+    EXPECT_GT(checked, 1000) << "the bound is positive at most sampled states for delta " << delta;
   }
 }
 

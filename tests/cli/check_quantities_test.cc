@@ -184,5 +184,25 @@ TEST(CheckQuantitiesTest, EndiFindSRefutesEveryRadius) {
   EXPECT_NE(r.reason.find("every S tried"), std::string::npos) << r.reason;
 }
 
+// E5 (NI, a nonsmooth CLF with concave kinks): OBC is CERTIFIED with theory.md section 8's
+// configuration at the default tolerance. wbar and the finite-step check A2 need NI's feedback
+// bounds (DecayRateLowerBound, FiniteStepRateLowerBound) on boxes that meet the phi3 axis.
+// Measured: 6.1-6.5 s, delta = 1.61e-6, ebar <= 3.37e-12, qbar <= 4.18e-6.
+TEST(CheckQuantitiesTest, E5ObcIsCertified) {
+  auto p = clf::MakeProblem("e5");
+  CertifyOptions o;
+  o.method = "obc";
+  o.budget_seconds = 30.0;
+  const CertifyResult r = Certify(*p, o);
+  ASSERT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
+  EXPECT_FALSE(r.counterexample.has_value());
+  EXPECT_GT(r.quantities.wbar.enclosure.lower(), 0.0);
+  EXPECT_GT(r.delta.lower(), 0.0);
+  EXPECT_GE(r.ebar.lower(), 0.0);
+  EXPECT_GT(r.qbar.lower(), 0.0);
+  ASSERT_TRUE(r.euler_decay.has_value());
+  EXPECT_GE(r.euler_decay->enclosure.lower(), r.quantities.wbar.enclosure.lower() / 2);
+}
+
 }  // namespace
 }  // namespace fbv::bounds
