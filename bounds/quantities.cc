@@ -391,9 +391,11 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   //    annulus sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= Sstar_lo >= S turn
   //    out to be (SstarLowerBound: points certified in the sublevel set {L <= Lhat}).
   double t0 = Now();
+  // Sstar >= Sstar_lo (a certified point of {L <= Lhat} at that norm): the early search may place
+  // counterexamples up to it, so the Sstar search below starts there too.
+  const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds);
   {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
-    const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds);
     const double outer = std::max(o.S.lower(), Sstar_lo);
     // First B_S (the counterexample a user expects to see), then out to Sstar_lo.
     const double end = Now() + 0.2 * o.budget_seconds;
@@ -477,9 +479,13 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         below = r.witness;
       return r.enclosure.lower() > tau && !r.nan_seen;
     };
-    double R_fail = o.S.lower();
+    // No shell below Sstar_lo may count: theory.md 2.3's Sstar is sup{|x| : L(x) <= Lhat}, and a
+    // shell that a far part of the sublevel set lies beyond would give a radius below it.
+    double R_fail = std::max(o.S.lower(), Sstar_lo);
     double R_ok = kInf;
-    for (double R = o.S.upper(); R <= 64.0 * o.S.upper() && Now() < phase_end; R *= 1.25) {
+    for (double R = std::max(o.S.upper(), Sstar_lo); R <= 64.0 * std::max(o.S.upper(), Sstar_lo) &&
+                                                       Now() < phase_end;
+         R *= 1.25) {
       if (shell_above(R)) {
         R_ok = R;
         break;

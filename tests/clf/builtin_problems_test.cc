@@ -188,6 +188,26 @@ TEST(BuiltinProblemsTest, NiFeedbackBoundsLieBelowTheTrueRates) {
   }
 }
 
+// The Hessian of ClosedFormProblem (a dual over the interval dual) only for models declaring a C^2
+// CLF: E4's L = |x|^2 has the Hessian 2 I everywhere; E3 (|x|) and E5 (kinks) have none.
+TEST(BuiltinProblemsTest, HessianOnlyForSmoothClfs) {
+  IVec box2(2);
+  box2 << Interval(-0.3, 0.7), Interval(0.2, 0.25);
+  const auto H = MakeProblem("e4")->EncloseHessian(box2);
+  ASSERT_TRUE(H.has_value());
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_EQ((*H)(i, j).lower(), i == j ? 2.0 : 0.0);
+      EXPECT_EQ((*H)(i, j).upper(), i == j ? 2.0 : 0.0);
+    }
+  IVec box1(1);
+  box1 << Interval(-0.1, 0.1);
+  EXPECT_FALSE(MakeProblem("e3")->EncloseHessian(box1).has_value());
+  IVec box3(3);
+  box3 << Interval(0.1, 0.2), Interval(0.1, 0.2), Interval(0.1, 0.2);
+  EXPECT_FALSE(MakeProblem("e5")->EncloseHessian(box3).has_value());
+}
+
 TEST(BuiltinProblemsTest, RegistryNamesAndErrors) {
   const auto names = BuiltinProblemNames();
   EXPECT_EQ(names.size(), 7u);

@@ -94,7 +94,9 @@ TEST(CheckSlowQuantitiesTest, EndiLipfOnTheBallOfThePapersS) {
   EXPECT_GE(r.enclosure.upper(), exact);
   EXPECT_GT(r.enclosure.lower(), exact * (1 - 1e-6));  // a witness on the circle is found
   // Not a trivial enclosure (measured: [1.519868415, 1.658] in 20 s, 74k boxes; 3.7k boxes/s
-  // under load: the interval spectral-norm bound of a 5 x 5 matrix per box).
+  // under load: the interval spectral-norm bound of a 5 x 5 matrix per box). The earlier target of
+  // a width below 1e-3 relative (a test that was disabled because it was not met) is still not
+  // reached: open, not dropped.
   EXPECT_LT(r.enclosure.upper(), exact * 1.25);
 }
 
@@ -117,7 +119,8 @@ TEST(CheckSlowQuantitiesTest, EndiLhatAtThePapersS) {
   EXPECT_LE(r.enclosure.lower(), four_S2);
   EXPECT_GE(r.enclosure.upper(), four_S2);
   // Not a trivial enclosure (measured: [5.118, 5.747] in 30 s, 180k boxes): first-order at the
-  // kink, where no centred form helps.
+  // kink, where no centred form helps. The earlier (disabled, unmet) target of a width below 1e-2
+  // relative is still not reached: open, not dropped.
   EXPECT_GT(r.enclosure.lower(), four_S2 * 0.9);
   EXPECT_LT(r.enclosure.upper(), four_S2 * 1.25);
 }
