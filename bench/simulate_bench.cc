@@ -1,4 +1,4 @@
-// Closed-loop sample-and-hold runs of ENDI (theory.md 6): one run = 20 s of simulated time from
+// Closed-loop sample-and-hold runs of ENDI (docs/theory.md 6): one run = 20 s of simulated time from
 // the paper's initial state (-1, 0.5, 0.2, 0.1, 0.1), structured (thread-safe) controllers.
 // The OBC run at delta = 0.25 is the one compared with scripts/scipy_obc_reference.py.
 #include <benchmark/benchmark.h>

@@ -122,14 +122,14 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
   const Interval jump = r.delta * Mq;
   out.push_back(CheckLessEq("Sstar shell", jump, Interval(q.shell), "hypothesis-unmet:Sstar-shell",
                             "delta (Mtilde + qbar) <= shell width: samples cannot jump over the shell where L > Lhat"));
-  // Rc fixed point (theory.md 2.4 item 1): rho_m = Rc - Sstar >= every excursion.
+  // Rc fixed point (docs/theory.md 2.4 item 1): rho_m = Rc - Sstar >= every excursion.
   const Interval rho_m = Interval(q.Rc) - Hi(q.Sstar);
   Interval need = boost::numeric::max(jump, r.ebar);
   if (r.method == "dia") need = boost::numeric::max(need, r.r);
   if (r.method == "infc") need = boost::numeric::max(need, r.ebar + Square(r.alpha) * Hi(q.LipL));
   out.push_back(CheckLessEq("Rc fixed point", need, Interval(rho_m.lower()), "hypothesis-unmet:Rc",
-                            "Rc - Sstar >= max{delta (Mtilde + qbar), ebar, method term} (theory.md 2.4 item 1)"));
-  // Decay domain (theory.md 2.4 item 2).
+                            "Rc - Sstar >= max{delta (Mtilde + qbar), ebar, method term} (docs/theory.md 2.4 item 1)"));
+  // Decay domain (docs/theory.md 2.4 item 2).
   const Interval half_core = Lo(q.sstar) / Interval(2.0);
   if (r.method == "infc") {
     out.push_back(CheckLessEq("decay domain", r.ebar + Square(r.alpha) * Hi(q.LipL), half_core,
@@ -140,13 +140,13 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
       out.push_back(CheckLessEq("decay domain (DiA)", r.r, half_core, "hypothesis-unmet:decay-domain", "r <= sstar/2"));
   }
   out.push_back(CheckLessEq("H3 stay-in", r.delta * Interval(4.0) * Hi(q.LipL) * Mq, Lo(q.lhat),
-                            "hypothesis-unmet:H3", "delta <= lhat / (4 LipL (Mtilde + qbar)) (theory.md 3.1)"));
+                            "hypothesis-unmet:H3", "delta <= lhat / (4 LipL (Mtilde + qbar)) (docs/theory.md 3.1)"));
   out.push_back(CheckLessEq("H4 inter-sample margin", jump, r.ehat + r.qhat, "hypothesis-unmet:H4",
-                            "delta (Mtilde + qbar) <= ehat + qhat <= s - alpha1^-1(lhat/2) (theory.md 3.1)"));
-  out.push_back(CheckLessEq("a-priori ebar <= ehat", r.ebar, r.ehat, "hypothesis-unmet:a-priori", "theory.md 2.4 item 4"));
-  out.push_back(CheckLessEq("a-priori qbar <= qhat", r.qbar, r.qhat, "hypothesis-unmet:a-priori", "theory.md 2.4 item 4"));
+                            "delta (Mtilde + qbar) <= ehat + qhat <= s - alpha1^-1(lhat/2) (docs/theory.md 3.1)"));
+  out.push_back(CheckLessEq("a-priori ebar <= ehat", r.ebar, r.ehat, "hypothesis-unmet:a-priori", "docs/theory.md 2.4 item 4"));
+  out.push_back(CheckLessEq("a-priori qbar <= qhat", r.qbar, r.qhat, "hypothesis-unmet:a-priori", "docs/theory.md 2.4 item 4"));
   out.push_back(CheckLessEq("sanity wbar <= LipL Mtilde", Lo(q.wbar), Hi(q.LipL) * Hi(q.Mtilde),
-                            "internal-inconsistency", "theory.md section 1"));
+                            "internal-inconsistency", "docs/theory.md section 1"));
   const auto limit = [&](const std::string& key, const Interval& value, const std::string& reason) {
     const BoundEntry* e = t.Find(key);
     const Interval bound = e && e->provable ? Interval(e->provable->lower()) : Interval::empty();

@@ -1,11 +1,11 @@
 #pragma once
 /// @file
-/// The main job as a library function: quantities (theory.md 2.2), Table 1 per method (3.5), the
+/// The main job as a library function: quantities (docs/theory.md 2.2), Table 1 per method (3.5), the
 /// implicit side conditions (2.4) and the verdict (style.md 3) for one problem and method, plus
 /// the search for the largest certified starting radius (--find-S).
 ///
 /// Defaults [C]: S, s, delta, r, alpha from the problem (bounds::ProblemDefaults); ehat = qhat = s/8
-/// (theory.md 2.1). When delta is not given, the certificate uses the largest delta admitted by
+/// (docs/theory.md 2.1). When delta is not given, the certificate uses the largest delta admitted by
 /// the method's delta conditions (rounded down), capped by the problem's delta: the existence form
 /// of practical stability (Definition 1: "there exist ebar, qbar, delta"). The certified
 /// disturbance pair is the method's provable pair capped by the a-priori bounds (ehat, qhat).

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
-/// Pointwise decay rate of a CLF (theory.md 2.3 [C]):
+/// Pointwise decay rate of a CLF (docs/theory.md 2.3 [C]):
 ///   w(x) = -min over u in U of D_{f(x,u)} L(x),
 /// with the lower Dini derivative by Danskin's theorem for min-type (and smooth) CLFs:
 ///   D_theta L(x) = min over the active gradients g of <g, theta>   (ClfPoint::active_gradients).
 /// For a control-affine f = f0(x) + B(x) u with a box U the minimum over u is exact: for each
 /// active gradient g, min_u <g, f0 + B u> = <g, f0> + sum_j min(c_j lo_j, c_j hi_j), c = B^T g,
 /// attained at a vertex (sign pattern u_j = lo_j if c_j > 0, hi_j if c_j < 0; the box midpoint if
-/// c_j = 0); then f(x, U) is convex, so the minimum over co f(x, U) is the same (theory.md E8b).
+/// c_j = 0); then f(x, U) is convex, so the minimum over co f(x, U) is the same (docs/theory.md E8b).
 /// Otherwise the minimum is taken over a finite candidate set (the vertices of U, a 5-point grid
 /// per input when m <= 4, and the centre): the result is then a *candidate* (exact = false), an
 /// under-estimate of w in general (a minimum over a subset is larger).

@@ -22,7 +22,7 @@ using Mat = Eigen::MatrixXd;
 using IVec = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
 using IMat = Eigen::Matrix<Interval, Eigen::Dynamic, Eigen::Dynamic>;
 
-/// Parameters of a problem's case study (theory.md section 6.3 for ENDI, section 8 for E1-E5).
+/// Parameters of a problem's case study (docs/theory.md section 6.3 for ENDI, section 8 for E1-E5).
 struct ProblemDefaults {
   double S = 1.0;       ///< starting radius [x]
   double s = 0.4;       ///< target radius [x]
@@ -55,7 +55,7 @@ class Problem {
   virtual int m() const = 0;
   /// The compact input box U, one interval per input.
   virtual const std::vector<Interval>& input_box() const = 0;
-  /// True when f(x, u) = f0(x) + G(x) u; then f(x, U) is convex (theory.md E8b).
+  /// True when f(x, u) = f0(x) + G(x) u; then f(x, U) is convex (docs/theory.md E8b).
   virtual bool control_affine() const = 0;
   virtual ProblemDefaults defaults() const = 0;
 
@@ -104,7 +104,7 @@ class Problem {
   /// The default combines EncloseGradients and F; models may override with tighter forms.
   virtual Interval EncloseDini(const IVec& box, const IVec& ubox) const;
 
-  /// True when the problem has a closed-form sample-and-hold flow (ENDI, theory.md 6.4).
+  /// True when the problem has a closed-form sample-and-hold flow (ENDI, docs/theory.md 6.4).
   virtual bool has_exact_flow() const { return false; }
   /// x(t) from x(0) = x under constant u and constant disturbance q. @pre has_exact_flow().
   virtual Vec ExactFlow(const Vec& x, const Vec& u, const Vec& q, double t) const;

@@ -479,7 +479,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         below = r.witness;
       return r.enclosure.lower() > tau && !r.nan_seen;
     };
-    // No shell below Sstar_lo may count: theory.md 2.3's Sstar is sup{|x| : L(x) <= Lhat}, and a
+    // No shell below Sstar_lo may count: docs/theory.md 2.3's Sstar is sup{|x| : L(x) <= Lhat}, and a
     // shell that a far part of the sublevel set lies beyond would give a radius below it.
     double R_fail = std::max(o.S.lower(), Sstar_lo);
     double R_ok = kInf;

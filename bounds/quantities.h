@@ -1,16 +1,16 @@
 #pragma once
 /// @file
-/// The quantities of the paper's construction (theory.md 2.2) with the tight comparison functions
-/// of theory.md 2.3, each as a rigorous enclosure computed by branch and bound on a bounds::Problem.
+/// The quantities of the paper's construction (docs/theory.md 2.2) with the tight comparison functions
+/// of docs/theory.md 2.3, each as a rigorous enclosure computed by branch and bound on a bounds::Problem.
 ///
 /// Geometry, constants ball and choices [C] (documented in the report):
 ///  - Lhat = sup_{|x| <= S} L                                  rigorous side: upper
 ///  - Sstar: the smallest R found with inf over the shell R <= |x| <= R + shell of L > Lhat.hi,
 ///    shell := margin (below). Sampled states move by at most delta (Mtilde + qbar) per step,
 ///    which (H4) keeps below ehat + qhat, so samples starting in {L <= Lhat} cannot cross the shell: they stay in B_Sstar.
-///    (theory.md 2.3 "S* = sup{|x| : L(x) <= Lhat}", restricted to what the proof uses.) upper
+///    (docs/theory.md 2.3 "S* = sup{|x| : L(x) <= Lhat}", restricted to what the proof uses.) upper
 ///  - Lhatstar = sup_{|x| <= Sstar.hi} L                       upper
-///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default ehat + qhat, theory.md 2.4
+///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default ehat + qhat, docs/theory.md 2.4
 ///    item 1; the fixed-point condition rho_m >= max{delta (Mtilde + qbar), ebar, r, ...} is
 ///    checked by the caller: (H4) and ebar <= ehat already bound the OBC terms by ehat + qhat)
 ///  - LipL = sup_{B_Rc} max over pieces that can be active of |grad_x G| (Clarke bound, 2.3) upper
@@ -99,7 +99,7 @@ inline constexpr unsigned long long kWbarSamplingSeed = 20250314;
 /// Seed of the double local search that proposes the Sstar radius to certify (a candidate only).
 inline constexpr unsigned long long kSstarEstimateSeed = 20250316;
 
-/// All quantities of theory.md 2.2 plus the search facts.
+/// All quantities of docs/theory.md 2.2 plus the search facts.
 struct Quantities {
   Quantity Lhat, Sstar, Lhatstar, LipL, Lipf, Mtilde, shat, lhat, sstar, wbar;
   double Rc = 0.0;          ///< radius of the constants ball
@@ -108,7 +108,7 @@ struct Quantities {
   std::vector<std::string> problems;        ///< reasons a quantity could not be computed
   /// Wall time per phase, in seconds (for provenance).
   std::vector<std::pair<std::string, double>> phase_seconds;
-  /// The quantities in the order of theory.md 2.2.
+  /// The quantities in the order of docs/theory.md 2.2.
   std::vector<const Quantity*> All() const;
 };
 

@@ -58,7 +58,7 @@ MethodTable Obc(const Table1Inputs& in) {
   const Interval paper_qc = Div(w, d * LL) * (d / I(8.0) - one_dLf / I(16.0));
   t.rows.push_back(Row("ebar_combined", "combined ME+SD: ebar (paper: delta wbar/(16 LipL); provable: delta wbar/(24 LipL (2 + delta Lipf)))",
                        Div(d * w, I(16.0) * LL), ebar_c, {"E11", "E12"},
-                       "provable: thirds of delta wbar / 8 in the combined condition of theory.md 3.3"));
+                       "provable: thirds of delta wbar / 8 in the combined condition of docs/theory.md 3.3"));
   t.rows.push_back(Row("qbar_combined", "combined ME+SD: qbar (paper: (wbar/(delta LipL))(delta/8 - (1+delta Lipf)/16); provable: wbar/(24 LipL))",
                        paper_qc, qbar_c, {"E12"},
                        "the paper's formula is dimensionally inconsistent and negative in E1-E5"));
@@ -98,7 +98,7 @@ MethodTable Dia(const Table1Inputs& in) {
   const Interval delta_min = Div(I(4.0) * LL * r, w);
   t.rows.push_back(Row("delta_min", "from the proof of Theorem 1: delta >= 4 LipL r / wbar", delta_min,
                        std::nullopt, {"E4"}, "missing from the theorem statement", "lower-limit"));
-  // Remark 1 with the choices of theory.md 3.2 [C].
+  // Remark 1 with the choices of docs/theory.md 3.2 [C].
   const Interval c = w / I(2.0);
   const Interval Mm = M + Div(c, I(2.0) * LL);
   const Interval T1 = Div(I(4.0) * r * LL, c);
@@ -124,7 +124,7 @@ MethodTable Dia(const Table1Inputs& in) {
                        "algebra correct; only meaningful on top of a valid nominal DiA certificate (P1); x-target radius s + ebar"));
   t.rows.push_back(Row("qbar", "ME/SD coupling with ebar = 0: qbar <= wbar / (4 LipL)", Div(w, I(4.0) * LL),
                        std::nullopt, {"E7", "P1"}, "requires qbar < wbar / (4 LipL)"));
-  // V_r certificate (theory.md 3.2, corrected DiA), nominal (qbar = 0), nu = wbar / 2 [C].
+  // V_r certificate (docs/theory.md 3.2, corrected DiA), nominal (qbar = 0), nu = wbar / 2 [C].
   const Interval gamma = Div(w, LL) - Lf * r;
   const Interval eE = Lf * M * Square(d) / I(2.0);
   const Interval disc = Square(r) - I(2.0) * d * r * gamma + I(2.0) * r * eE + Square(d * M + eE);
@@ -207,7 +207,7 @@ const std::vector<Erratum>& Errata() {
       {"E9", "Thm 2 / Lemma 3", "Euler point vs flow: add LipL Lipf (Mtilde+qbar) delta^2/2"},
       {"E10", "shat = s - ehat - qhat", "units; shat > 0 needed; (H4) is the real check"},
       {"E11", "Lemma 3 P1, P2", "ME coefficient (2 + delta Lipf) for the true state"},
-      {"E12", "combined OBC qbar", "printed formula wrong; use the combined condition of theory.md 3.3"},
+      {"E12", "combined OBC qbar", "printed formula wrong; use the combined condition of docs/theory.md 3.3"},
       {"E13", "Table 1 OBC row", "bounds hold one at a time"},
       {"E14", "Remark 2", "c1, c2 undefined; implement I4"},
       {"E15", "Section III-C", "L_alpha, alpha has units"},

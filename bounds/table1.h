@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Table 1 of the seed, per method, in two columns (theory.md 3.5): the bound as printed in the
-/// paper, and the provable bound [D]; each row names the errata of theory.md section 5 that change
+/// Table 1 of the seed, per method, in two columns (docs/theory.md 3.5): the bound as printed in the
+/// paper, and the provable bound [D]; each row names the errata of docs/theory.md section 5 that change
 /// it. Inputs are the rigorous ends of the quantities (wbar, lhat, sstar: lower; LipL, Lipf,
 /// Mtilde, Lhatstar: upper), so the lower end of a provable row is a certified admissible limit
 /// ("every value <= it is admissible"). Paper values are reproductions, never certified.
@@ -14,7 +14,7 @@
 
 namespace fbv::bounds {
 
-/// Rigorous ends of the quantities plus the method parameters. Units: theory.md section 0.
+/// Rigorous ends of the quantities plus the method parameters. Units: docs/theory.md section 0.
 struct Table1Inputs {
   Interval delta{0.1};   ///< sampling period [t]
   Interval wbar{0.0};    ///< lower bound [L]/[t]
@@ -35,7 +35,7 @@ struct BoundEntry {
   std::string label;                ///< the formula in words
   std::optional<Interval> paper;    ///< the seed's formula (nullopt: undefined in the seed)
   std::optional<Interval> provable; ///< provable version (nullopt: none, see note)
-  std::vector<std::string> errata;  ///< theory.md section 5 ids changing this number
+  std::vector<std::string> errata;  ///< docs/theory.md section 5 ids changing this number
   std::string note;
   /// "upper-limit": admissible values are <= the bound (its lower end is certified);
   /// "lower-limit": admissible values are >= it (upper end certified); "value": an upper bound of
@@ -59,11 +59,11 @@ struct MethodTable {
   const BoundEntry* Find(const std::string& key) const;
 };
 
-/// Erratum of theory.md section 5.
+/// Erratum of docs/theory.md section 5.
 struct Erratum {
   std::string id, location, correction;
 };
-/// The errata list of theory.md section 5 (ids E1-E20, P1, P2, E6b, E6c, E8a-c).
+/// The errata list of docs/theory.md section 5 (ids E1-E20, P1, P2, E6b, E6c, E8a-c).
 const std::vector<Erratum>& Errata();
 
 /// Table 1 rows of `method` ("obc", "dia", "infc"). Throws std::invalid_argument otherwise.

@@ -22,12 +22,12 @@ std::string ToString(Verdict v);
 
 /// One check of the construction.
 struct Finding {
-  std::string check;                       ///< name, e.g. "H3 stay-in" (theory.md 3.1)
+  std::string check;                       ///< name, e.g. "H3 stay-in" (docs/theory.md 3.1)
   Verdict verdict = Verdict::kInconclusive;
   Interval margin = Interval::empty();     ///< enclosure of bound - quantity; CERTIFIED needs lo >= 0
   std::optional<Vec> witness;              ///< REFUTED only: the re-checked point
   std::string reason = "not run";          ///< reason code when not CERTIFIED
-  std::string detail;                      ///< the inequality in words, with its theory.md reference
+  std::string detail;                      ///< the inequality in words, with its docs/theory.md reference
 };
 
 /// The combined verdict over findings.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The extended nonholonomic double integrator (ENDI) of the seed's case study and its
-/// backstepping CLF, written once as templates over the scalar (theory.md sections 6.1, 6.2, 6.4).
+/// backstepping CLF, written once as templates over the scalar (docs/theory.md sections 6.1, 6.2, 6.4).
 ///
 /// State x = (phi1, phi2, phi3, eta1, eta2) [x], input u = (u1, u2) in U = [-1, 1]^2:
 ///   phi1' = eta1, phi2' = eta2, phi3' = phi1 eta2 - eta1 phi2, eta1' = u1, eta2' = u2.
@@ -52,14 +52,14 @@ T Sq(const T& x) {
   }
 }
 
-/// ENDI dynamics f(x, u) (theory.md 6.1). Control-affine: f = f0(x) + B u with B = [0; I2].
+/// ENDI dynamics f(x, u) (docs/theory.md 6.1). Control-affine: f = f0(x) + B u with B = [0; I2].
 template <typename T>
 State<T> Dynamics(const State<T>& x, const Input<T>& u) {
   return {x[3], x[4], x[0] * x[4] - x[3] * x[1], u[0], u[1]};
 }
 
 /// NI candidate FTilde(phi; lambda) = phi1^2 + phi2^2 + 2 phi3^2 - 2 phi3 (phi1 c + phi2 s)
-/// (theory.md 6.2). min over lambda of FTilde is the closed-form NI CLF LTilde.
+/// (docs/theory.md 6.2). min over lambda of FTilde is the closed-form NI CLF LTilde.
 template <typename T>
 T FTilde(const T& p1, const T& p2, const T& p3, const T& c, const T& s) {
   return Sq(p1) + Sq(p2) + T(2.0) * Sq(p3) - T(2.0) * p3 * (p1 * c + p2 * s);
@@ -77,7 +77,7 @@ T DFTildeDLambda(const T& p1, const T& p2, const T& p3, const T& c, const T& s) 
   return T(2.0) * p3 * (p1 * s - p2 * c);
 }
 
-/// The NI virtual control kappa(phi; lambda) = (kappa1, kappa2) (theory.md 6.2):
+/// The NI virtual control kappa(phi; lambda) = (kappa1, kappa2) (docs/theory.md 6.2):
 ///   kappa1 = -<grad FTilde, g1>, kappa2 = -<grad FTilde, g2>, g1 = (1, 0, -phi2), g2 = (0, 1, phi1).
 template <typename T>
 std::array<T, 2> Kappa(const T& p1, const T& p2, const T& p3, const T& c, const T& s) {
@@ -102,7 +102,7 @@ T G(const State<T>& x, const T& c, const T& s) {
 }
 
 /// grad_x G(x; lambda) = (grad_phi FTilde - J_kappa^T (eta - kappa), eta - kappa), with
-/// J_kappa = d kappa / d phi (theory.md 6.2).
+/// J_kappa = d kappa / d phi (docs/theory.md 6.2).
 template <typename T>
 State<T> GradXG(const State<T>& x, const T& c, const T& s) {
   const T &p1 = x[0], &p2 = x[1], &p3 = x[2];
@@ -119,7 +119,7 @@ State<T> GradXG(const State<T>& x, const T& c, const T& s) {
           e1, e2};
 }
 
-/// dG/dlambda = dFTilde/dlambda - <eta - kappa, d kappa / d lambda> (theory.md 6.2).
+/// dG/dlambda = dFTilde/dlambda - <eta - kappa, d kappa / d lambda> (docs/theory.md 6.2).
 template <typename T>
 T DGDLambda(const State<T>& x, const T& c, const T& s) {
   const auto k = Kappa(x[0], x[1], x[2], c, s);
@@ -165,7 +165,7 @@ T EvalCoefficientsDLambda(const Coefficients<T>& k, const T& c, const T& s) {
 }
 
 /// Exact sample-and-hold flow of ENDI under constant u and constant disturbance q on [0, t]
-/// (theory.md 6.4): with a_i = phi_i(0), b_i = eta_i(0), beta_i = b_i + q_i,
+/// (docs/theory.md 6.4): with a_i = phi_i(0), b_i = eta_i(0), beta_i = b_i + q_i,
 /// gamma_i = (u_i + q_{3+i}) / 2:
 ///   phi_i(t) = a_i + beta_i t + gamma_i t^2, eta_i(t) = b_i + 2 gamma_i t,
 ///   phi3(t) = phi3(0) + (q3 + C0) t + C1 t^2 / 2 + C2 t^3 / 3,

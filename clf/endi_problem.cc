@@ -545,9 +545,9 @@ Interval EndiProblem::EncloseDini(const IVec& box, const IVec& ubox) const {
 // ---- the rest of the Problem interface ------------------------------------------------------------
 
 std::string EndiProblem::description() const {
-  return "ENDI (extended nonholonomic double integrator, theory.md 6.1): x = (phi1, phi2, phi3, eta1, "
+  return "ENDI (extended nonholonomic double integrator, docs/theory.md 6.1): x = (phi1, phi2, phi3, eta1, "
          "eta2), u in U = [-1,1]^2; phi1' = eta1, phi2' = eta2, phi3' = phi1 eta2 - eta1 phi2, "
-         "eta1' = u1, eta2' = u2. CLF (theory.md 6.2): L(x) = min over lambda in [0, 2pi) of "
+         "eta1' = u1, eta2' = u2. CLF (docs/theory.md 6.2): L(x) = min over lambda in [0, 2pi) of "
          "G(x; lambda) = FTilde(phi; lambda) + 1/2 |eta - kappa(phi; lambda)|^2, FTilde = phi1^2 + "
          "phi2^2 + 2 phi3^2 - 2 phi3 (phi1 cos lambda + phi2 sin lambda), kappa1 = -2 phi1 + 2 phi3 c + "
          "4 phi2 phi3 - 2 phi1 phi2 c - 2 phi2^2 s, kappa2 = -2 phi2 + 2 phi3 s - 4 phi1 phi3 + 2 phi1^2 c "

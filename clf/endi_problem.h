@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The built-in problem `endi`: the seed's ENDI case study with the backstepping CLF
-/// (theory.md 6.1-6.3; model equations in clf/endi.h). Defaults S = sqrt(1.31), s = 0.4,
-/// delta = 0.25, r = 0.1, alpha = 0.1; U = [-1, 1]^2; control-affine; exact flow (theory.md 6.4).
+/// (docs/theory.md 6.1-6.3; model equations in clf/endi.h). Defaults S = sqrt(1.31), s = 0.4,
+/// delta = 0.25, r = 0.1, alpha = 0.1; U = [-1, 1]^2; control-affine; exact flow (docs/theory.md 6.4).
 ///
 /// L in double (exact): on the unit circle v = (cos lambda, sin lambda),
 ///   G = const + b.v + 1/2 v^T A v,   A = K^T K,  b = bF - K^T r   (clf/endi.h coefficient form),

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The worked examples E1-E4 of theory.md section 8 as built-in problems (E5 is the NI, see
+/// The worked examples E1-E4 of docs/theory.md section 8 as built-in problems (E5 is the NI, see
 /// clf/ni_problem.h). Defaults for all: S = 1, s = 0.4, delta = 0.1, r = 0.1, alpha = 0.1.
 ///   e1: x' = u, U = [-1, 1], L = x^2 (w = 2|x|).
 ///   e2: x' = x/2 + u, U = [-1, 1], L = x^2 (w = 2|x| - x^2 for |x| < 2).

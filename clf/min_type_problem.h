@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Base class for problems whose CLF is a parametric minimum (theory.md 2.3, style.md 2 rule 5):
+/// Base class for problems whose CLF is a parametric minimum (docs/theory.md 2.3, style.md 2 rule 5):
 ///   L(x) = min over lambda in Lambda of G(x; lambda),  Lambda = [lambda_lo, lambda_hi] compact,
 /// with G C^1 in x. Subclasses provide G, grad_x G and dG/dlambda in double and as interval
 /// enclosures; the base provides every bounds::Problem member about L:
@@ -31,7 +31,7 @@ namespace fbv::clf {
 
 /// Tuning of the generic min-type algorithms.
 struct MinTypeOptions {
-  int grid_points = 360;       ///< double minimisation grid over Lambda (theory.md 6.5: >= 360)
+  int grid_points = 360;       ///< double minimisation grid over Lambda (docs/theory.md 6.5: >= 360)
   double value_rel_tol = 1e-9; ///< a minimiser is reported when G <= min + tol * (1 + |min|)
   int initial_cells = 32;      ///< cells of the first cover of Lambda (EncloseL)
   int max_depth = 20;          ///< bisection depth limit per initial cell

@@ -14,13 +14,13 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 std::string NiDescription() {
-  return "NI (nonholonomic integrator, theory.md 6.1): x = (phi1, phi2, phi3), u = (omega1, omega2) in "
+  return "NI (nonholonomic integrator, docs/theory.md 6.1): x = (phi1, phi2, phi3), u = (omega1, omega2) in "
          "U = [-1,1]^2; phi1' = omega1, phi2' = omega2, phi3' = phi1 omega2 - phi2 omega1. CLF (closed "
-         "form, theory.md 6.2): LTilde(phi) = (rho - |phi3|)^2 + phi3^2, rho = sqrt(phi1^2 + phi2^2) "
+         "form, docs/theory.md 6.2): LTilde(phi) = (rho - |phi3|)^2 + phi3^2, rho = sqrt(phi1^2 + phi2^2) "
          "= min over lambda of phi1^2 + phi2^2 + 2 phi3^2 - 2 phi3 (phi1 cos lambda + phi2 sin lambda).";
 }
 
-/// Gradient of FTilde at lambda (theory.md 6.2).
+/// Gradient of FTilde at lambda (docs/theory.md 6.2).
 Vec GradFTildeAt(const Vec& x, double l) {
   Vec g(3);
   const double c = std::cos(l), s = std::sin(l);
@@ -83,7 +83,7 @@ IVec NiProblem::GradientOver(const IVec& box) const {
 }
 
 // At smooth points |grad LTilde|^2 = 4 (rho - |phi3|)^2 + (4 |phi3| - 2 rho)^2 (= 4 (2 rho^2 -
-// 6 rho |phi3| + 5 phi3^2), theory.md 6.2). The expression is continuous, so it is also the squared
+// 6 rho |phi3| + 5 phi3^2), docs/theory.md 6.2). The expression is continuous, so it is also the squared
 // norm of every limiting gradient at the kinks (phi3 = 0 or rho = 0), and the Clarke gradient, their
 // convex hull, has no element of larger norm. Each square is enclosed tightly, so boxes at the
 // maximiser rho = 0, |phi3| = R get a second-order bound.
@@ -135,7 +135,7 @@ std::unique_ptr<bounds::Problem> MakeNiProblem() {
   return std::make_unique<NiProblem>("ni", NiDefaults(1.1445523142259597, 0.25));
 }
 
-/// E5 of theory.md section 8: the NI with the section's defaults (S = 1, delta = 0.1).
+/// E5 of docs/theory.md section 8: the NI with the section's defaults (S = 1, delta = 0.1).
 std::unique_ptr<bounds::Problem> MakeE5Problem() { return std::make_unique<NiProblem>("e5", NiDefaults(1.0, 0.1)); }
 
 }  // namespace fbv::clf

@@ -1,15 +1,15 @@
 #pragma once
 /// @file
-/// The nonholonomic integrator (NI) with its closed-form CLF (theory.md 6.1, 6.2), as the built-in
+/// The nonholonomic integrator (NI) with its closed-form CLF (docs/theory.md 6.1, 6.2), as the built-in
 /// problems `ni` (ENDI case-study parameters: S = sqrt(1.31), s = 0.4, delta = 0.25, r = alpha = 0.1)
-/// and `e5` (theory.md section 8: S = 1, s = 0.4, delta = 0.1, r = alpha = 0.1).
+/// and `e5` (docs/theory.md section 8: S = 1, s = 0.4, delta = 0.1, r = alpha = 0.1).
 ///
 /// x = phi = (phi1, phi2, phi3) [x], u = omega in U = [-1, 1]^2, control-affine:
 ///   phi' = g1(phi) omega1 + g2(phi) omega2,  g1 = (1, 0, -phi2), g2 = (0, 1, phi1).
 /// CLF, implemented in closed form (not as a numerical min over lambda):
 ///   LTilde(phi) = min over lambda of FTilde(phi; lambda) = (rho - |phi3|)^2 + phi3^2,
 ///   rho = sqrt(phi1^2 + phi2^2), attained at lambda_NI = atan2(phi2, phi1) + pi [phi3 < 0]
-///   (theory.md E17). ((3 - sqrt 5)/2) |phi|^2 <= LTilde <= 2 |phi|^2.
+///   (docs/theory.md E17). ((3 - sqrt 5)/2) |phi|^2 <= LTilde <= 2 |phi|^2.
 ///
 /// Gradients (Danskin over FTilde): at smooth points (rho > 0, phi3 != 0)
 ///   grad LTilde = (2 phi1 (1 - |phi3|/rho), 2 phi2 (1 - |phi3|/rho), 4 phi3 - 2 rho sign(phi3)).
@@ -66,10 +66,10 @@ class NiProblem : public ClosedFormProblem<NiModel> {
   /// |grad LTilde| in closed form (see the .cc): the norm of every limiting gradient, also at the
   /// kinks, so that LipL needs no gradient box per angle sector where boxes meet the phi3 axis.
   bounds::Interval EncloseGradientNorm(const bounds::IVec& box) const override;
-  /// The lower end of theory.md's w_NI = 2 sqrt((rho - |phi3|)^2 + rho^2 (2|phi3| - rho)^2) over
-  /// the box: the decay of the feedback u(x) = -c(x) / |c(x)| (c of theory.md 6.2), which lies in
+  /// The lower end of docs/theory.md's w_NI = 2 sqrt((rho - |phi3|)^2 + rho^2 (2|phi3| - rho)^2) over
+  /// the box: the decay of the feedback u(x) = -c(x) / |c(x)| (c of docs/theory.md 6.2), which lies in
   /// U and gives D_{f(x,u)} LTilde = -|c| = -w_NI at smooth points, and at most that at the
-  /// concave kinks (theory.md 6.2), so that w >= w_NI everywhere.
+  /// concave kinks (docs/theory.md 6.2), so that w >= w_NI everywhere.
   double DecayRateLowerBound(const bounds::IVec& box) const override;
   /// w_NI's lower end minus delta (3 + sqrt 5)(1 + rho^2) / 2: with lambda* a minimiser at x and
   /// the same feedback u, L(x + delta f) <= FTilde(x + delta f; lambda*) = L(x) + delta <grad
@@ -82,7 +82,7 @@ class NiProblem : public ClosedFormProblem<NiModel> {
   bounds::IVec GradientOver(const bounds::IVec& box) const override;
 };
 
-/// `ni` with the ENDI case-study parameters, `e5` with those of theory.md section 8.
+/// `ni` with the ENDI case-study parameters, `e5` with those of docs/theory.md section 8.
 std::unique_ptr<bounds::Problem> MakeNiProblem();
 std::unique_ptr<bounds::Problem> MakeE5Problem();
 

@@ -1,6 +1,6 @@
 // `bounds-check simulate --method M --problem P --delta D --ebar E --qbar Q --runs N --T T
 //  --seed K [--json FILE] [--report FILE.html]`: sample-and-hold closed-loop simulation under
-// measurement error and disturbance (theory.md 6.3); prints M, D and the time per run.
+// measurement error and disturbance (docs/theory.md 6.3); prints M, D and the time per run.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -79,7 +79,7 @@ int RunSimulate(const SimulateCliOptions& o) {
 
 const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   auto o = std::make_shared<SimulateCliOptions>();
-  auto* sub = root.add_subcommand("simulate", "Sample-and-hold simulation under ME and SD (theory.md 6)");
+  auto* sub = root.add_subcommand("simulate", "Sample-and-hold simulation under ME and SD (docs/theory.md 6)");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
   sub->add_option("--delta", o->delta, "sampling period (default 0.25)");

@@ -1,5 +1,5 @@
 // `bounds-check verify --method M --problem P --samples N [--json FILE] [--report FILE.html]`:
-// the decay inequalities of theory.md section 4 on sampled states, as printed in the seed
+// the decay inequalities of docs/theory.md section 4 on sampled states, as printed in the seed
 // ("paper") and as provable. Sampling certifies nothing, but a violated provable row whose
 // hypotheses hold contradicts a lemma: exit 1 then, 0 otherwise (64/65 for bad input). The last
 // line on stdout is a one-line summary.
@@ -123,7 +123,7 @@ int RunVerify(const VerifyCliOptions& o) {
     k = verify::TheoryExampleConstants(problem->name(), 1.0);
     for (int it = 0; k && it < 3; ++it) k = verify::TheoryExampleConstants(problem->name(), k->Sstar + margin(*k));
     if (!k && o.constants == "theory")
-      throw bounds::UsageError("--constants theory: no theory.md section 8 values for '" + problem->name() + "'");
+      throw bounds::UsageError("--constants theory: no docs/theory.md section 8 values for '" + problem->name() + "'");
   }
   if (!k && o.constants != "certified" && o.constants != "sampled" && o.constants != "auto")
     throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
@@ -182,7 +182,7 @@ int RunVerify(const VerifyCliOptions& o) {
 const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   auto o = std::make_shared<VerifyCliOptions>();
   auto* sub = root.add_subcommand(
-      "verify", "Check the decay lemmas (theory.md 4) on sampled states. Exit 0: no provable row "
+      "verify", "Check the decay lemmas (docs/theory.md 4) on sampled states. Exit 0: no provable row "
                 "whose hypotheses hold has a violation; 1: one has (paper rows and rows with unmet "
                 "hypotheses never change the exit code)");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
@@ -199,7 +199,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--seed", o->seed, "seed (default 1)");
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--constants", o->constants,
-                  "auto | theory | certified | sampled (default auto: theory.md 8 for e1-e5, else certified, "
+                  "auto | theory | certified | sampled (default auto: docs/theory.md 8 for e1-e5, else certified, "
                   "else sampled estimates)");
   sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");

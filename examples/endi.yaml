@@ -1,4 +1,4 @@
-# The seed's case study (theory.md 6.1-6.3) as a problem file: the extended nonholonomic double
+# The seed's case study (docs/theory.md 6.1-6.3) as a problem file: the extended nonholonomic double
 # integrator with the backstepping CLF L(x) = min over lambda of G(x; lambda).
 # Must give the same results as the built-in problem `endi` (tests/clf/problem_file_test.cc).
 name: endi-file

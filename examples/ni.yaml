@@ -1,4 +1,4 @@
-# The nonholonomic integrator with its closed-form CLF (theory.md 6.2, example E5):
+# The nonholonomic integrator with its closed-form CLF (docs/theory.md 6.2, example E5):
 #   L(phi) = (rho - |phi3|)^2 + phi3^2,  rho = sqrt(phi1^2 + phi2^2).
 # Must give the same results as the built-in problem `ni` (tests/clf/problem_file_test.cc).
 name: ni-file

@@ -568,7 +568,7 @@ std::string HtmlTable1Section(const json& doc) {
     body += "<p>Admissible bounds for the measurement error ē, the system disturbance q̄ and the "
             "other parameters. The <i>as printed</i> column evaluates the seed paper's formulas "
             "(Table 1) and is <b>not certified</b>; the <i>provable</i> column is the corrected "
-            "statement (theory.md section 3.5), computed from the rigorous ends of the quantities. "
+            "statement (docs/theory.md section 3.5), computed from the rigorous ends of the quantities. "
             "Upper limits are printed rounded down and lower limits rounded up, so every printed "
             "limit is itself admissible.</p>\n";
     static const std::vector<std::string> method_order = {"dia", "obc", "infc"};
@@ -840,7 +840,7 @@ std::string HtmlChecksSection(const json& doc) {
                             [](const std::string& c) { return c == "inequality" || c == "hypotheses"; }),
              cols.end());
   std::string body =
-      "<p>Decay inequalities of theory.md section 4 evaluated on sampled states. A sampled check "
+      "<p>Decay inequalities of docs/theory.md section 4 evaluated on sampled states. A sampled check "
       "is evidence, not a proof: \"0 violations\" means none was found among the samples. "
       "<i>paper</i> (seed) rows test the paper's claims, <i>provable</i> rows the corrected "
       "statements; a provable violation with its hypotheses met indicates a bug.</p>\n"

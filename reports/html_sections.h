@@ -48,7 +48,7 @@ std::string HtmlJsonValue(const nlohmann::json& value, int depth = 0);
 std::string HtmlSymbol(const std::string& key);
 /// The plain-text (Unicode) name of a theory symbol key ("wbar" -> "w̄").
 std::string TextSymbol(const std::string& key);
-/// The short definition of a pipeline quantity (theory.md 2.2), or "" when unknown.
+/// The short definition of a pipeline quantity (docs/theory.md 2.2), or "" when unknown.
 std::string QuantityDefinition(const std::string& key);
 
 /// The problem name of a document: "problem" when it is a string, else "problem.name".

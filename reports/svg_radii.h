@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The picture of the radii of a certificate (theory.md section 2.2): concentric circles for
+/// The picture of the radii of a certificate (docs/theory.md section 2.2): concentric circles for
 /// S, S*, s, ŝ, s* (and R_c when present), with the decay annulus s*/2 ≤ ‖x‖ ≤ R_c shaded.
 ///
 /// The radii of a real problem span several decades (ENDI: s* ≈ 1e-3, S* ≈ 3), so circles are

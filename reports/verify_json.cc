@@ -122,7 +122,7 @@ json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceR
                        {"deltas", o.deltas}, {"noise_levels", o.noise_levels},
                        {"noise", "uniform in the ball, i.i.d. per sample, same for every method"},
                        {"initial_states", "S g/|g|, g ~ N(0, I) seeded; state 0 = (-1, 0.5, 0.2, 0.1, 0.1)"},
-                       {"metrics", "M = |mean_i x^i(T)|, D = |std_i x^i(T)| (theory.md 6.3)"},
+                       {"metrics", "M = |mean_i x^i(T)|, D = |std_i x^i(T)| (docs/theory.md 6.3)"},
                        {"solver", "structured"}, {"integrator", r.integrator}};
   json cells = json::array();
   for (const verify::ReproduceCell& c : r.cells) {

@@ -3,7 +3,7 @@
 issue 4, item 6): u_k = argmin over [-1,1]^2 of L(x_k + delta f(x_k, u)) by SLSQP (warm-started
 at the previous input), L(x) = min over lambda of G(x; lambda) by bounded scalar minimisation
 (a 36-point grid brackets the best lambda, then scipy's bounded Brent search), the exact
-sample-and-hold flow of theory.md 6.4 between samples. One run: delta = 0.25, T = 20, from the
+sample-and-hold flow of docs/theory.md 6.4 between samples. One run: delta = 0.25, T = 20, from the
 paper's x0 = (-1, 0.5, 0.2, 0.1, 0.1), no noise.
 
 Usage: scripts/scipy_obc_reference.py [--delta 0.25] [--T 20] [--repeats 1]

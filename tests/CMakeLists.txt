@@ -16,7 +16,6 @@ foreach(folder bounds clf verify reports cli)
     target_link_libraries(${name} PRIVATE ${fbv_dep_${folder}} PkgConfig::FBV_MPFR
                                           GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
-      FBV_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
       FBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FBV_BINARY_DIR="${PROJECT_BINARY_DIR}")
     set(labels "")
@@ -26,3 +25,9 @@ foreach(folder bounds clf verify reports cli)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
   endforeach()
 endforeach()
+
+# The repository is self-contained: nothing it tracks refers to the steering folder beside it
+# (docs/theory.md and tests/data/ are its own copies).
+add_test(NAME RepositoryIsSelfContained
+         COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_self_contained.cmake)

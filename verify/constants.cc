@@ -45,7 +45,7 @@ std::optional<LemmaConstants> TheoryExampleConstants(const std::string& name, do
   LemmaConstants c;
   c.S = 1.0, c.s = 0.4, c.ehat = 0.05, c.qhat = 0.05, c.shat = 0.3, c.Rc = Rc;
   c.certified = false;
-  c.source = "theory.md section 8 (exact values; LipL, Lipf, Mtilde in closed form on B_Rc)";
+  c.source = "docs/theory.md section 8 (exact values; LipL, Lipf, Mtilde in closed form on B_Rc)";
   if (name == "e1" || name == "e2" || name == "e4") {
     c.Lhat = 1, c.Sstar = 1, c.Lhatstar = 1, c.Lhatstar_e = Rc * Rc, c.LipL = 2 * Rc;
     c.lhat = 0.09, c.sstar = 0.15;

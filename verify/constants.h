@@ -1,10 +1,10 @@
 #pragma once
 /// @file
-/// The constants of the paper's construction that the lemma checks use (theory.md 2.2), as plain
+/// The constants of the paper's construction that the lemma checks use (docs/theory.md 2.2), as plain
 /// doubles with their provenance. The checks use them as given: a check is only as good as its
 /// constants, so every result names the source:
-///  - "theory.md section 8": the exact values of the worked examples E1-E5, with LipL, Lipf and
-///    Mtilde taken in closed form on the enlarged ball B_{R_c} (theory.md 2.4 item 1);
+///  - "docs/theory.md section 8": the exact values of the worked examples E1-E5, with LipL, Lipf and
+///    Mtilde taken in closed form on the enlarged ball B_{R_c} (docs/theory.md 2.4 item 1);
 ///  - "sampled estimate (not certified)": maxima / minima over sampled states (EstimateConstants);
 ///    a sampled supremum is a lower estimate of the true one, so a violation found with these
 ///    constants can also mean the estimate was too small.
@@ -17,7 +17,7 @@
 
 namespace fbv::verify {
 
-/// The constants of theory.md 2.2 (units as there).
+/// The constants of docs/theory.md 2.2 (units as there).
 struct LemmaConstants {
   double S = 0, s = 0, ehat = 0, qhat = 0;  ///< inputs: radii and a-priori bounds
   double Lhat = 0;       ///< sup over B_S of L
@@ -36,17 +36,17 @@ struct LemmaConstants {
   std::string source;
 };
 
-/// Exact constants of the worked examples (theory.md 8: S = 1, s = 0.4, ehat = qhat = 0.05),
+/// Exact constants of the worked examples (docs/theory.md 8: S = 1, s = 0.4, ehat = qhat = 0.05),
 /// with LipL, Lipf, Mtilde in closed form on B_{Rc}; nullopt for other problem names.
 std::optional<LemmaConstants> TheoryExampleConstants(const std::string& problem_name, double Rc);
 
 /// Sampled estimates of every constant (deterministic for a seed; flagged not certified).
-/// rho_m is the margin of the enlarged ball R_c = Sstar + rho_m (theory.md 2.4 item 1).
+/// rho_m is the margin of the enlarged ball R_c = Sstar + rho_m (docs/theory.md 2.4 item 1).
 LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, double s, double ehat,
                                  double qhat, double rho_m, double ebar, int samples,
                                  std::uint64_t seed);
 
-/// The margin rho_m of theory.md 2.4 item 1 for the given parameters and constants.
+/// The margin rho_m of docs/theory.md 2.4 item 1 for the given parameters and constants.
 double EnlargementMargin(double delta, double Mtilde, double ebar, double qbar, double r,
                          double alpha, double LipL);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The three sample-and-hold feedbacks of the paper (theory.md section 3), for any bounds::Problem:
+/// The three sample-and-hold feedbacks of the paper (docs/theory.md section 3), for any bounds::Problem:
 ///  - Dini aiming (DiA): z* in argmin over ||z - x|| = r of L(z), then u in argmin over U of
 ///    <f(x, u), x - z*> [Q eqn:Dini-aim-step-1/2];
 ///  - optimization-based control (OBC): u in argmin over U of L(x + delta f(x, u)) (Euler
@@ -13,9 +13,9 @@
 ///  - kGeneral: Ipopt (verify/ipopt_solver.h), multi-start and warm-started, for any f and L;
 ///    serialised by the global Ipopt mutex, so it gives no speed-up in parallel;
 ///  - kStructured: thread-safe and fast. Control-affine f with a box U makes the inner problems of
-///    DiA and InfC bang-bang (theory.md 3.2, 3.4); ENDI's OBC is a 1-D search over lambda
-///    (theory.md 3.3); the aiming point and the inf-convolution minimiser use multi-start
-///    projected descent (theory.md 6.5); other OBC problems use a grid over U plus pattern search.
+///    DiA and InfC bang-bang (docs/theory.md 3.2, 3.4); ENDI's OBC is a 1-D search over lambda
+///    (docs/theory.md 3.3); the aiming point and the inf-convolution minimiser use multi-start
+///    projected descent (docs/theory.md 6.5); other OBC problems use a grid over U plus pattern search.
 /// Both are floating-point searches: their output is a candidate, never a certificate.
 
 #include <memory>
@@ -110,7 +110,7 @@ Vec ObcInput(const bounds::Problem& problem, const Vec& x, double delta, SolverP
 bool HasObcReduction(const bounds::Problem& problem);
 
 /// Pointwise decay rate w(x) = -min over u in U of D_{f(x,u)} L(x) with Danskin's formula over the
-/// active gradients (theory.md 2.3), and a minimising input in `u` (may be null).
+/// active gradients (docs/theory.md 2.3), and a minimising input in `u` (may be null).
 double PointwiseDecay(const bounds::Problem& problem, const Vec& x, Vec* u);
 
 }  // namespace fbv::verify

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// ENDI's OBC as a 1-D search over lambda (theory.md 3.3 [D]). The input enters only the eta
+/// ENDI's OBC as a 1-D search over lambda (docs/theory.md 3.3 [D]). The input enters only the eta
 /// block, so with phi' := phi + delta (eta1, eta2, phi1 eta2 - eta1 phi2),
 ///   min over u in [-1,1]^2 of L(x + delta f(x,u))
 ///     = min over lambda of  FTilde(phi'; lambda) + 1/2 dist^2(kappa(phi'; lambda), eta + delta [-1,1]^2),

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The decay inequalities of theory.md section 4, checked on sampled states, each in two versions:
+/// The decay inequalities of docs/theory.md section 4, checked on sampled states, each in two versions:
 ///  - "paper": the inequality as printed in the seed (or as its proofs use it);
-///  - "provable": what theory.md shows must hold; a violation means a bug or an unmet hypothesis.
+///  - "provable": what docs/theory.md shows must hold; a violation means a bug or an unmet hypothesis.
 /// Per inequality: the number of states evaluated, the violations (slack < -tol), the minimum
 /// slack (rhs - lhs) and the worst witness state. States: uniform in the annulus
 /// sstar < |x| <= Sstar, on spheres (radii 1.01 sstar, (sstar + S)/2, S, Sstar), and adversarial
@@ -28,7 +28,7 @@ namespace fbv::verify {
 
 /// One inequality on the sampled states.
 struct CheckResult {
-  std::string name;        ///< the theory.md section 4 row, e.g. "Thm 2 true flow"
+  std::string name;        ///< the docs/theory.md section 4 row, e.g. "Thm 2 true flow"
   std::string version;     ///< "paper" or "provable"
   std::string inequality;  ///< the inequality in words
   int samples = 0;         ///< states (or formula evaluations) that counted
@@ -59,15 +59,15 @@ struct LemmaCheckReport {
   double seconds = 0.0;
 };
 
-/// Runs every row of theory.md section 4 that belongs to options.method (Lemma 1 for all).
+/// Runs every row of docs/theory.md section 4 that belongs to options.method (Lemma 1 for all).
 LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConstants& constants,
                                 const LemmaCheckOptions& options);
 
 /// The seed's combined OBC disturbance bound (w/(delta LipL)) (delta/8 - (1 + delta Lipf)/16)
-/// [Q section IV end]; negative in every example of theory.md section 8 (erratum E12).
+/// [Q section IV end]; negative in every example of docs/theory.md section 8 (erratum E12).
 double SeedCombinedQbar(double wbar, double LipL, double Lipf, double delta);
 
-/// Remark 1's delta-bar root (sqrt(a2^2 + 4 a1 a3) - a2) / (2 a1) with the choices of theory.md 3.2
+/// Remark 1's delta-bar root (sqrt(a2^2 + 4 a1 a3) - a2) / (2 a1) with the choices of docs/theory.md 3.2
 /// (c = wbar/2, M = Mtilde + c/(2 LipL), a1 = M^2 Lipf or M^2 LipL as printed), and Theorem 1's
 /// lower bound 4 LipL r / wbar: P1 says root < lower bound always.
 struct DiaFeasibility {

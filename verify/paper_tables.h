@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The seed's case-study numbers, transcribed from its LaTeX source
-/// (shared/seed/000_a4c1861a89e7ab70.txt, tables "tab:computation-times",
+/// The seed's case-study numbers, transcribed from its LaTeX source (the paper,
+/// DOI 10.1109/LCSYS.2025.3546990; tables "tab:computation-times",
 /// "tab:result-example-delta2" (delta = 0.5) and "tab:result-example-delta3" (delta = 0.25)).
 
 #include <optional>

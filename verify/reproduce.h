@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reproduction of the seed's case study (theory.md 6): 3 methods x delta in {0.5, 0.25} x
+/// Reproduction of the seed's case study (docs/theory.md 6): 3 methods x delta in {0.5, 0.25} x
 /// ebar, qbar in {0, 0.01, 0.1, 1} x 20 initial states, with the seed's Tables 2-4 beside ours and
 /// the seed's qualitative claims evaluated on both. Cells run in parallel on the structured
 /// (thread-safe) controllers; the same initial states and the same noise for every method.

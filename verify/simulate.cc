@@ -65,7 +65,7 @@ std::vector<Vec> InitialStates(int n, double S, int count, std::uint64_t seed) {
   for (int i = 0; i < count; ++i) {
     Vec g(n);
     if (i == 0 && n == 5) {
-      g << -1.0, 0.5, 0.2, 0.1, 0.1;  // the paper's initial state (theory.md 6.3)
+      g << -1.0, 0.5, 0.2, 0.1, 0.1;  // the paper's initial state (docs/theory.md 6.3)
     } else {
       do {
         for (int j = 0; j < n; ++j) g[j] = normal(rng);

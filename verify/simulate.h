@@ -1,13 +1,13 @@
 #pragma once
 /// @file
-/// Sample-and-hold simulation under measurement error and disturbance (theory.md 1 and 6.3):
+/// Sample-and-hold simulation under measurement error and disturbance (docs/theory.md 1 and 6.3):
 ///   x' = f(x, u_k) + q_k on [k delta, (k+1) delta),  u_k = kappa(x_k + e_k),
 /// with e_k, q_k drawn i.i.d. uniformly in the balls of radius ebar and qbar (or on the spheres),
 /// from a seeded stream that depends only on (seed, run, step): every method sees the same noise.
-/// Between samples the flow is exact where the problem has one (ENDI, theory.md 6.4), else
+/// Between samples the flow is exact where the problem has one (ENDI, docs/theory.md 6.4), else
 /// Boost.Odeint's Dormand-Prince 5(4) restarted at every sampling instant (tolerance 1e-10).
 ///
-/// Metrics (theory.md 6.3 [C]): M = ||mean_i x^i(t_f)||, D = ||std_i x^i(t_f)|| (component-wise
+/// Metrics (docs/theory.md 6.3 [C]): M = ||mean_i x^i(t_f)||, D = ||std_i x^i(t_f)|| (component-wise
 /// sample standard deviation with N - 1, then the Euclidean norm), plus both as curves over the
 /// sampling instants.
 
@@ -68,7 +68,7 @@ struct SimulationResult {
 };
 
 /// The `count` initial states of norm S for a problem of dimension n: x0^i = S g_i / ||g_i|| with
-/// g_i ~ N(0, I) from `seed` (theory.md 6.3 [C], the same for every method). For ENDI (n = 5)
+/// g_i ~ N(0, I) from `seed` (docs/theory.md 6.3 [C], the same for every method). For ENDI (n = 5)
 /// the paper's state (-1, 0.5, 0.2, 0.1, 0.1), scaled to norm S, is state 0.
 std::vector<Vec> InitialStates(int n, double S, int count, std::uint64_t seed);
 

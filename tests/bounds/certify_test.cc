@@ -39,7 +39,7 @@ TEST(CertifyTest, E3InfcVerdictIsNotRefuted) {
   auto p = test::MakeE3();
   const CertifyResult r = Certify(*p, Seed("infc"));
   EXPECT_NE(r.certificate.verdict, Verdict::kRefuted);
-  // theory.md section 8: the InfC offset alpha^2 LipL^2 / 2 = 0.005 <= lhat / 8 holds in E3.
+  // docs/theory.md section 8: the InfC offset alpha^2 LipL^2 / 2 = 0.005 <= lhat / 8 holds in E3.
   EXPECT_GT(r.table().Find("alpha_offset")->provable->lower(), 0.1);
 }
 

@@ -1,4 +1,4 @@
-// Runs every ITF1788 test vector (FBV_SHARED_DIR/testdata/itf1788/*.itl) for the operations our
+// Runs every ITF1788 test vector (tests/data/itf1788/*.itl, vendored) for the operations our
 // interval type supports and checks CONTAINMENT: our result may be wider than the expected
 // (tightest) one, but must contain it. Expected bounds are read inward (lower rounded up, upper
 // rounded down, MPFR), arguments outward, as the data's README prescribes.
@@ -267,7 +267,7 @@ std::string Check(const I& ours, const Value& expected) {
 }
 
 TEST(Itf1788Test, EverySupportedCaseIsContained) {
-  const std::filesystem::path dir = std::filesystem::path(FBV_SHARED_DIR) / "testdata" / "itf1788";
+  const std::filesystem::path dir = std::filesystem::path(FBV_SOURCE_DIR) / "tests" / "data" / "itf1788";
   ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir))

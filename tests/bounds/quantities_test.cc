@@ -1,4 +1,4 @@
-// Quantities of theory.md 2.2 against the exact values of theory.md section 8 (E1-E4; E5 and
+// Quantities of docs/theory.md 2.2 against the exact values of docs/theory.md section 8 (E1-E4; E5 and
 // ENDI use the built-in models and are tested in tests/cli/check_quantities_test.cc).
 #include "bounds/quantities.h"
 
@@ -42,7 +42,7 @@ struct Expected {
   double Lhat, Sstar, Lhatstar, LipL, Lipf, lhat, sstar, wbar, Mtilde;
 };
 
-// Every rigorous end within 1e-6 relative of theory.md's exact value (Tight's default).
+// Every rigorous end within 1e-6 relative of docs/theory.md's exact value (Tight's default).
 void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8) {
   const Quantities q = ComputeQuantities(p, SeedExampleOptions(tol));
   for (const Quantity* x : q.All())

@@ -1,4 +1,4 @@
-// Table 1 rows against theory.md section 8 (E1-E5 inputs: S = 1, s = 0.4, ehat = qhat = 0.05,
+// Table 1 rows against docs/theory.md section 8 (E1-E5 inputs: S = 1, s = 0.4, ehat = qhat = 0.05,
 // delta = 0.1, alpha = 0.1; values from 30-digit mpmath there).
 #include "bounds/table1.h"
 
@@ -46,7 +46,7 @@ TEST(Table1Test, ObcRowsMatchTheoryE4) {
   EXPECT_TRUE(Near(t.Find("chi")->paper, 0.0009375));
   EXPECT_TRUE(Near(t.Find("chi")->provable, 0.0008928571429, 1e-6));
   EXPECT_TRUE(Near(t.Find("NT")->provable, 169.7777778, 1e-6));
-  // Combined split (theory.md 3.3): thirds of delta wbar / 8.
+  // Combined split (docs/theory.md 3.3): thirds of delta wbar / 8.
   EXPECT_TRUE(Near(t.Find("ebar_combined")->provable, 0.1 * 0.15 / (24 * 2 * 2.1), 1e-9));
   EXPECT_TRUE(Near(t.Find("qbar_combined")->provable, 0.15 / 48, 1e-9));
   const double qc = 0.15 / 48, M = 1 + std::sqrt(2.0);
@@ -57,7 +57,7 @@ TEST(Table1Test, ObcRowsMatchTheoryE4) {
 
 TEST(Table1Test, DiaReportsP1WithRemark1Numbers) {
   Table1Inputs in = E4();
-  in.r = Interval(0.01125);  // r = rbar of theory.md section 8
+  in.r = Interval(0.01125);  // r = rbar of docs/theory.md section 8
   const MethodTable t = CalcTable1("dia", in);
   EXPECT_TRUE(Near(t.Find("r")->paper, 0.001875));
   EXPECT_FALSE(t.Find("r")->provable.has_value());

@@ -1,5 +1,5 @@
 #pragma once
-// Small problems written independently of clf/ for the bounds/ tests: E1-E4 of theory.md section 8
+// Small problems written independently of clf/ for the bounds/ tests: E1-E4 of docs/theory.md section 8
 // and a planted decay violation. Each is f(x, u) with its Jacobian and a smooth or |x| CLF.
 #include <functional>
 #include <memory>

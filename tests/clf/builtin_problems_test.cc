@@ -1,4 +1,4 @@
-// Built-in problems ni, e1 ... e5 and the registry: theory.md section 8 values (E5 table: LTilde,
+// Built-in problems ni, e1 ... e5 and the registry: docs/theory.md section 8 values (E5 table: LTilde,
 // gradient, w exact), decay rates, Clarke enclosures at kinks, cross-scalar containment.
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ struct E5Row {
   double w_exact;
 };
 
-std::vector<E5Row> E5Table() {  // theory.md section 8, E5 (30-digit mpmath)
+std::vector<E5Row> E5Table() {  // docs/theory.md section 8, E5 (30-digit mpmath)
   return {{V({-1, 0.5, 0.2}), 0.8827864045, V({-1.6422291236, 0.8211145618, -1.4360679775}), 3.18137767415},
           {V({0.3, 0.4, -0.5}), 0.25, V({0, 0, -1}), 0.7},
           {V({1, 0, 1}), 1.0, V({0, 0, 2}), 2.0}};
@@ -148,7 +148,7 @@ TEST(BuiltinProblemsTest, EnclosuresContainDoubleValuesForEveryBuiltin) {
 
 // NI's model-specific lower bounds, checked against independent double computations at sampled
 // states (near the phi3 axis and the phi3 = 0 plane too): the exact w = max over u in U of
-// -D_{f(x,u)} L (bang-bang, theory.md 6.2: |c1| + |c2| at smooth points) and the finite-step rate
+// -D_{f(x,u)} L (bang-bang, docs/theory.md 6.2: |c1| + |c2| at smooth points) and the finite-step rate
 // of the best input on a 41 x 41 grid of U plus u = -c/|c|, each at least the certified bound.
 TEST(BuiltinProblemsTest, NiFeedbackBoundsLieBelowTheTrueRates) {
   auto p = MakeProblem("e5");

@@ -1,4 +1,4 @@
-// ENDI (clf/endi.h, clf/endi_problem.h): exact values of theory.md section 8, the exact lambda
+// ENDI (clf/endi.h, clf/endi_problem.h): exact values of docs/theory.md section 8, the exact lambda
 // minimisation against dense grids, rigorous enclosures against double values (cross-scalar),
 // gradient enclosures against quad-precision gradients, the exact flow against odeint.
 #include <gtest/gtest.h>
@@ -57,7 +57,7 @@ TEST(EndiTest, ExactValuesOfTheorySection8) {
 
   EXPECT_NEAR(p.L(V({0, 0, 0, 1, 0})), 0.5, 1e-15);
   EXPECT_FALSE(MinimizeEndiG({-1, 0.5, 0.2, 0.1, 0.1}, true).degenerate);
-  // L >= LTilde(phi): LTilde(phi0) = 0.8827864045 (theory.md section 8).
+  // L >= LTilde(phi): LTilde(phi0) = 0.8827864045 (docs/theory.md section 8).
   EXPECT_NEAR(EvalNiClf<double>({-1, 0.5, 0.2}), 0.8827864045, 1e-10);
 }
 

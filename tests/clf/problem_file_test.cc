@@ -197,7 +197,7 @@ TEST(ProblemFileTest, NiFileMatchesTheClosedFormAndTheBuiltin) {
   std::unique_ptr<bounds::Problem> builtin;
   const auto names = BuiltinProblemNames();
   if (std::find(names.begin(), names.end(), "ni") != names.end()) builtin = MakeProblem("ni");
-  // theory.md section 8, E5: at (0.3, 0.4, -0.5), rho = 0.5, L = 0 + 0.25.
+  // docs/theory.md section 8, E5: at (0.3, 0.4, -0.5), rho = 0.5, L = 0 + 0.25.
   EXPECT_NEAR(file->L(Vec{{0.3, 0.4, -0.5}}), 0.25, 1e-15);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> N;

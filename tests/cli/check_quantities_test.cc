@@ -1,4 +1,4 @@
-// The main job's quantities on the built-in models (clf/): E1-E5 of theory.md section 8, ENDI
+// The main job's quantities on the built-in models (clf/): E1-E5 of docs/theory.md section 8, ENDI
 // facts (Lipf = sqrt(1 + R^2), Lhat = 4 S^2), and >= 10^6 sampled points checked against the
 // certified ends of the enclosures.
 #include <gtest/gtest.h>
@@ -137,7 +137,7 @@ TEST(CheckQuantitiesTest, MillionSampledPointsStayInsideCertifiedEnclosures) {
 }
 
 // SstarLowerBound certifies points of the sublevel set {L <= Lhat}: E4 (L = |x|^2) has Sstar = S
-// exactly, E5 has Sstar = sqrt(3 + sqrt 5) S (theory.md section 8) and its sublevel set reaches
+// exactly, E5 has Sstar = sqrt(3 + sqrt 5) S (docs/theory.md section 8) and its sublevel set reaches
 // far beyond B_S along the minimising ring.
 TEST(CheckQuantitiesTest, SstarLowerBoundStaysBelowTheExactRadius) {
   const double e4 = SstarLowerBound(*clf::MakeProblem("e4"), 1.0, 2.0);
@@ -184,7 +184,7 @@ TEST(CheckQuantitiesTest, EndiFindSRefutesEveryRadius) {
   EXPECT_NE(r.reason.find("every S tried"), std::string::npos) << r.reason;
 }
 
-// E5 (NI, a nonsmooth CLF with concave kinks): OBC is CERTIFIED with theory.md section 8's
+// E5 (NI, a nonsmooth CLF with concave kinks): OBC is CERTIFIED with docs/theory.md section 8's
 // configuration at the default tolerance. wbar and the finite-step check A2 need NI's feedback
 // bounds (DecayRateLowerBound, FiniteStepRateLowerBound) on boxes that meet the phi3 axis.
 // Measured: 6.1-6.5 s, delta = 1.61e-6, ebar <= 3.37e-12, qbar <= 4.18e-6.

@@ -1,5 +1,5 @@
 // Slow (ctest label "slow"): tightness of the quantities on the 2-D to 5-D built-in models,
-// E4 and E5 of theory.md section 8 (budgets of minutes; budget-limited, never unsound) and ENDI's
+// E4 and E5 of docs/theory.md section 8 (budgets of minutes; budget-limited, never unsound) and ENDI's
 // Lipf = sqrt(1 + R^2) and Lhat = 4 S^2 (containment, with a bound on the width reached).
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ TEST(CheckSlowQuantitiesTest, BuiltinE4MatchesTheorySection8) {
   EXPECT_TRUE(SafeAndTight(q.Mtilde, 1 + std::sqrt(2.0), 1e-6));
 }
 
-// E5 (NI, closed-form nonsmooth CLF). theory.md's values hold on B_{S*}; ours on B_{Sstar.hi}, so
+// E5 (NI, closed-form nonsmooth CLF). docs/theory.md's values hold on B_{S*}; ours on B_{Sstar.hi}, so
 // LipL (proportional to the radius), Mtilde and Lhatstar (to its square) carry Sstar's relative
 // error on top of their own gap: hence 3e-6 for those three. lhat and sstar stop at the search's
 // relative gap tol = 1e-6, so their certified ends lie up to 1e-6 from the value found: 2e-6.
@@ -63,7 +63,7 @@ TEST(CheckSlowQuantitiesTest, BuiltinE5MatchesTheorySection8) {
   EXPECT_TRUE(SafeAndTight(q.lhat, 0.03437694101, 2e-6));
   EXPECT_TRUE(SafeAndTight(q.sstar, 0.06555240367, 2e-6));
   EXPECT_TRUE(SafeAndTight(q.Mtilde, 3.531591136, 3e-6));
-  // The exact w is at least theory.md's w_NI, whose infimum is 0.001073990694: the tool's
+  // The exact w is at least docs/theory.md's w_NI, whose infimum is 0.001073990694: the tool's
   // certified lower bound must be positive and may not exceed the exact infimum's upper bound.
   ASSERT_TRUE(q.wbar.ok()) << q.wbar.stop;
   EXPECT_GT(q.wbar.enclosure.lower(), 0.0);
@@ -73,7 +73,7 @@ TEST(CheckSlowQuantitiesTest, BuiltinE5MatchesTheorySection8) {
   EXPECT_GT(q.wbar.enclosure.lower(), 0.9 * 0.001073990694);
 }
 
-// theory.md 6.2: Lipf(B_R) = sqrt(1 + R^2) for ENDI, uniform in u. The search runs on the ball
+// docs/theory.md 6.2: Lipf(B_R) = sqrt(1 + R^2) for ENDI, uniform in u. The search runs on the ball
 // alone (df/dx does not depend on u) and the maximiser set is the circle eta = 0, phi3 = 0,
 // rho = R, which the natural form approaches at first order only.
 TEST(CheckSlowQuantitiesTest, EndiLipfOnTheBallOfThePapersS) {
@@ -100,7 +100,7 @@ TEST(CheckSlowQuantitiesTest, EndiLipfOnTheBallOfThePapersS) {
   EXPECT_LT(r.enclosure.upper(), exact * 1.25);
 }
 
-// theory.md 6.2: L(0, 0, phi3, 0, 0) = 4 phi3^2, and sup of L over B_S is 4 S^2, attained at
+// docs/theory.md 6.2: L(0, 0, phi3, 0, 0) = 4 phi3^2, and sup of L over B_S is 4 S^2, attained at
 // (0, 0, +-S, 0, 0), a concave kink of L (every lambda minimises there).
 TEST(CheckSlowQuantitiesTest, EndiLhatAtThePapersS) {
   auto p = clf::MakeProblem("endi");

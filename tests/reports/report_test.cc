@@ -88,7 +88,7 @@ TEST(ReportTest, Table1ShowsPrintedAndProvableWithErrata) {
   const std::string t = SectionText(RenderHtml(LoadFixture("certify_e1_certified.json")), "table1");
   ASSERT_FALSE(t.empty());
   EXPECT_NE(t.find("as printed (seed, not certified)"), std::string::npos);
-  // OBC ē: seed 0.001875 beside the provable 0.0009375 (theory.md section 8, E1), with E11. Both
+  // OBC ē: seed 0.001875 beside the provable 0.0009375 (docs/theory.md section 8, E1), with E11. Both
   // doubles lie just below the decimals, so the limits print rounded down to 0.00187499...
   EXPECT_NE(t.find("title=\"0.001875\">0.00187499"), std::string::npos);
   EXPECT_NE(t.find("title=\"0.0009375\">0.000937499"), std::string::npos);
@@ -312,7 +312,7 @@ TEST(ReportFilesTest, WritesHtmlAndMarkdownBesideIt) {
 
 TEST(ReportFilesTest, AddsDecaySamplesOfABuiltinProblem) {
   // The real e1 result has no decay samples; e1 is built in (x' = u, L = x^2), where the exact
-  // decay rate is w(x) = 2|x| (theory.md section 8).
+  // decay rate is w(x) = 2|x| (docs/theory.md section 8).
   json doc = LoadFixture("certify_e1_real.json");
   ASSERT_FALSE(doc.contains("decay_samples"));
   const json before = doc;

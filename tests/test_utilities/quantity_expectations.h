@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Shared by the quantity tests: the configuration of theory.md section 8 and a check that a
+/// Shared by the quantity tests: the configuration of docs/theory.md section 8 and a check that a
 /// certified end is safe and tight.
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 
 namespace fbv::bounds::test {
 
-/// theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar (margin 0).
+/// docs/theory.md section 8: S = 1, s = 0.4, ehat = qhat = 0.05, constants on B_Sstar (margin 0).
 inline QuantityOptions SeedExampleOptions(double tol, double budget_seconds) {
   QuantityOptions o;
   o.S = Interval(1.0);

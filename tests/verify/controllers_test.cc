@@ -1,6 +1,6 @@
 // Controllers: the structured (fast, thread-safe) paths against the general Ipopt paths and
-// against independent references (a 41 x 41 u-grid for OBC, theory.md 3.3; closed forms of E3,
-// theory.md 8).
+// against independent references (a 41 x 41 u-grid for OBC, docs/theory.md 3.3; closed forms of E3,
+// docs/theory.md 8).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,7 +121,7 @@ TEST(ControllersTest, AimingPointAndInfConvolutionAgreeWithIpoptOnEndiStates) {
   EXPECT_LE(ib, kStates / 200);
 }
 
-// theory.md section 8, E3 (L = |x|, delta = 0.1, alpha = 0.1).
+// docs/theory.md section 8, E3 (L = |x|, delta = 0.1, alpha = 0.1).
 TEST(ControllersTest, E3ClosedForms) {
   const auto p = clf::MakeProblem("e3");
   double v = 0;

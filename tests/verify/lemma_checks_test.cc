@@ -1,7 +1,7 @@
-// Regression tests on the decay inequalities of theory.md section 4.
+// Regression tests on the decay inequalities of docs/theory.md section 4.
 //  - Provable rows: 0 violations on 10,000 sampled states for E1-E5 and ENDI (100,000 with
 //    FBV_LONG_TESTS=1), wherever their configuration-level hypotheses hold.
-//  - The seed's statements that theory.md section 5 shows wrong are pinned by concrete failing
+//  - The seed's statements that docs/theory.md section 5 shows wrong are pinned by concrete failing
 //    instances (E12's negative combined qbar, P1's empty DiA set, P3 failing in E3).
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ struct Config {
   double delta;
 };
 
-/// Sampling periods small enough that (H3) and (H4) hold in the examples (theory.md 8: the stay
+/// Sampling periods small enough that (H3) and (H4) hold in the examples (docs/theory.md 8: the stay
 /// bound is 0.01125, 0.0075, 0.075, 0.00466, 0.000238); ENDI at the paper's 0.25 (hypotheses fail).
 const Config kConfigs[] = {{"e1", 0.01}, {"e2", 0.005}, {"e3", 0.05}, {"e4", 0.004}, {"e5", 0.0002},
                            {"endi", 0.25}};
@@ -63,7 +63,7 @@ TEST_P(ProvableRowsTest, HoldOnSampledStates) {
     ++provable;
     if (!c.hypotheses_met) continue;
     // Pinned exception, itself an assertion: at delta = 0.25 DiA-2 (|x+ - z*| <= r) fails at every
-    // ENDI state (the P1 infeasibility of theory.md 3.2), so DiA-3, which presupposes DiA-2, must be
+    // ENDI state (the P1 infeasibility of docs/theory.md 3.2), so DiA-3, which presupposes DiA-2, must be
     // skipped at every state. Every other row must have been evaluated on some states.
     if (std::string(config.problem) == "endi" && method == Method::kDia && c.name == "DiA-3") {
       EXPECT_EQ(c.samples, 0) << "DiA-2 held somewhere for ENDI at delta = 0.25; revisit this pin";
@@ -86,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(std::get<0>(info.param).problem) + "_" + MethodName(std::get<1>(info.param));
     });
 
-// theory.md section 8: the seed's combined OBC qbar (E12) is negative in every example.
+// docs/theory.md section 8: the seed's combined OBC qbar (E12) is negative in every example.
 TEST(PaperErrataTest, E12CombinedQbarIsNegative) {
   EXPECT_NEAR(SeedCombinedQbar(0.15, 2, 0, 0.1), -0.0375, 1e-15);
   EXPECT_NEAR(SeedCombinedQbar(0.144375, 2, 0.5, 0.1), -0.03834960937, 1e-11);
@@ -98,7 +98,7 @@ TEST(PaperErrataTest, E12CombinedQbarIsNegative) {
 TEST(PaperErrataTest, E12IsReportedAsAViolatedPaperRow) {
   const auto p = clf::MakeProblem("e1");
   auto k = *TheoryExampleConstants("e1", 1.0);
-  k.LipL = 2;  // the seed's constants on B_Sstar (theory.md 8)
+  k.LipL = 2;  // the seed's constants on B_Sstar (docs/theory.md 8)
   LemmaCheckOptions o;
   o.method = Method::kObc;
   o.controller.delta = 0.1;
@@ -115,7 +115,7 @@ TEST(PaperErrataTest, E12IsReportedAsAViolatedPaperRow) {
   EXPECT_TRUE(found);
 }
 
-// P1 in E4 (theory.md 8): Remark 1's root 1.77351e-5 (printed a1 = M^2 LipL) or 1.77354e-5
+// P1 in E4 (docs/theory.md 8): Remark 1's root 1.77351e-5 (printed a1 = M^2 LipL) or 1.77354e-5
 // (a1 = M^2 Lipf) against the required delta >= 0.6.
 TEST(PaperErrataTest, P1DiniAimingRemark1IsInfeasibleInE4) {
   auto k = *TheoryExampleConstants("e4", 1.0);
@@ -128,7 +128,7 @@ TEST(PaperErrataTest, P1DiniAimingRemark1IsInfeasibleInE4) {
   for (double r : {0.01125, 0.001125, 0.0001125}) EXPECT_LT(DiaRemark1(k, r, true).root, DiaRemark1(k, r, true).delta_min);
 }
 
-// P3 in E3 (theory.md 8): |x+ - z*| <= r reduces to delta <= 2 r, so at delta = 0.1 and
+// P3 in E3 (docs/theory.md 8): |x+ - z*| <= r reduces to delta <= 2 r, so at delta = 0.1 and
 // r = 0.0125 the seed's implicit DiA-2 fails at x = 0.5 (z* = 0.4875, x+ = 0.4).
 TEST(PaperErrataTest, DiA2FailsInE3) {
   const auto p = clf::MakeProblem("e3");
