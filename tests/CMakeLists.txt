@@ -31,3 +31,8 @@ endforeach()
 add_test(NAME RepositoryIsSelfContained
          COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -P
                  ${PROJECT_SOURCE_DIR}/cmake/check_self_contained.cmake)
+
+# The dependency direction of README.md "Layout": no folder includes a later folder's headers.
+add_test(NAME LayeringHolds
+         COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)

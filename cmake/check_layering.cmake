@@ -1,0 +1,27 @@
+# The libraries form one chain, bounds <- clf <- verify <- reports <- cli (README.md "Layout"): a
+# source file may include headers of its own folder and of the folders before it, never of a folder
+# after it. Subfolders belong to their top-level folder (bounds/engine/x.h is "bounds").
+# Run as: cmake -DSRC_DIR=<repository root> -P check_layering.cmake
+set(layers bounds clf verify reports cli)
+set(violations "")
+list(LENGTH layers n_layers)
+math(EXPR last "${n_layers} - 1")
+foreach(i RANGE ${last})
+  list(GET layers ${i} layer)
+  file(GLOB_RECURSE sources "${SRC_DIR}/${layer}/*.h" "${SRC_DIR}/${layer}/*.cc")
+  foreach(src ${sources})
+    file(STRINGS "${src}" includes REGEX "^[ \t]*#[ \t]*include[ \t]+\"[a-z_]+/")
+    foreach(line ${includes})
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]+\"([a-z_]+)/.*" "\\1" target "${line}")
+      list(FIND layers "${target}" j)
+      if(j GREATER i)
+        file(RELATIVE_PATH rel "${SRC_DIR}" "${src}")
+        string(APPEND violations "  ${rel}: ${layer} includes ${target} (${line})\n")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(violations)
+  message(FATAL_ERROR "includes against the dependency direction bounds <- clf <- verify <- reports <- cli:\n${violations}")
+endif()
+message(STATUS "layering holds: bounds <- clf <- verify <- reports <- cli")
