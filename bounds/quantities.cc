@@ -30,6 +30,13 @@ IVec InputBox(const Problem& p) {
   return u;
 }
 
+/// Outward enclosure of the Euclidean norm of a point.
+Interval NormOf(const Vec& x) {
+  Interval q(0.0);
+  for (int i = 0; i < x.size(); ++i) q += Square(Interval(x[i]));
+  return sqrt(q);
+}
+
 Interval HullOf(double lo, double hi) {
   if (std::isnan(lo) || std::isnan(hi) || lo > hi) return Interval::empty();
   return Interval(lo, hi, true);
@@ -343,6 +350,90 @@ double SstarLowerBound(const Problem& p, double S, double seconds) {
   return best;
 }
 
+ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, long max_boxes, double seconds) {
+  const int n = p.n();
+  ExteriorCheck out;
+  const double end = Now() + seconds;
+  // |x| >= R implies max_i |x_i| >= R / sqrt(n) >= c.
+  const double c = (Interval(R) / sqrt(Interval(static_cast<double>(n)))).lower();
+  if (!(c > 0.0) || !std::isfinite(c) || std::isnan(tau)) {
+    out.reason = "invalid radius or level";
+    return out;
+  }
+  struct Node {
+    IVec box;
+    int depth;
+  };
+  std::vector<Node> stack;
+  for (int i = 0; i < n; ++i)
+    for (const bool positive : {true, false}) {
+      IVec b(n);
+      for (int j = 0; j < n; ++j) b[j] = Interval(-kInf, kInf, true);
+      b[i] = positive ? Interval(c, kInf, true) : Interval(-kInf, -c, true);
+      stack.push_back({b, 0});
+    }
+  // Where a side is cut: half-lines geometrically, the line at 0, bounded sides at the midpoint;
+  // nullopt when the side cannot be cut (too narrow, or the cut would overflow).
+  const auto cut = [](const Interval& x) -> std::optional<double> {
+    const double lo = x.lower(), hi = x.upper();
+    double at;
+    if (std::isinf(lo) && std::isinf(hi)) at = 0.0;
+    else if (std::isinf(hi)) at = lo < 0.0 ? 0.0 : std::max(2.0 * lo, lo + 1.0);
+    else if (std::isinf(lo)) at = hi > 0.0 ? 0.0 : std::min(2.0 * hi, hi - 1.0);
+    else if (hi - lo > 1e-12 * std::max(1.0, std::max(std::abs(lo), std::abs(hi)))) at = Mid(x);
+    else return std::nullopt;
+    if (!std::isfinite(at) || !(lo < at && at < hi)) return std::nullopt;
+    return at;
+  };
+  const auto finite_point = [](const IVec& b) {
+    Vec z(b.size());
+    for (int i = 0; i < b.size(); ++i) {
+      const double lo = b[i].lower(), hi = b[i].upper();
+      z[i] = std::isfinite(lo) && std::isfinite(hi) ? Mid(b[i]) : (std::isfinite(lo) ? lo : (std::isfinite(hi) ? hi : 0.0));
+    }
+    return z;
+  };
+  while (!stack.empty()) {
+    if (out.boxes >= max_boxes) {
+      out.reason = "box budget of " + std::to_string(max_boxes) + " exhausted";
+      return out;
+    }
+    if (Now() > end) {
+      out.reason = "time budget exhausted";
+      return out;
+    }
+    Node node = std::move(stack.back());
+    stack.pop_back();
+    ++out.boxes;
+    const Interval e = p.EncloseL(node.box);
+    if (!IsEmpty(e) && e.lower() > tau) continue;
+    const Vec z = finite_point(node.box);
+    const Interval Lz = p.EncloseL(PointBox(z));
+    if (!IsEmpty(Lz) && Lz.upper() <= tau) {
+      out.point = z;
+      out.reason = "a point with L <= tau found";
+      return out;
+    }
+    std::optional<double> at;
+    int k = 0;
+    for (int t = 0; t < n && !at; ++t) {
+      k = (node.depth + t) % n;
+      at = cut(node.box[k]);
+    }
+    if (!at) {
+      out.reason = "a box could not be cut further";
+      return out;
+    }
+    Node left{node.box, node.depth + 1}, right{std::move(node.box), node.depth + 1};
+    left.box[k] = Interval(right.box[k].lower(), *at, true);
+    right.box[k] = Interval(*at, right.box[k].upper(), true);
+    stack.push_back(std::move(left));
+    stack.push_back(std::move(right));
+  }
+  out.proven = true;
+  return out;
+}
+
 Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   const IVec U = InputBox(p);
   const Interval all = p.EncloseDini(box, U);
@@ -455,64 +546,123 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   phase("Lhat", t0);
 
-  // 2. Sstar: smallest R with L > Lhat.hi on the shell R <= |x| <= R + shell.
+  // 2. Sstar = sup{|x| : L(x) <= Lhat} (docs/theory.md 2.3.1): the smallest R found with L > Lhat.hi
+  //    on the shell R <= |x| <= R + shell, then proven on all of |x| >= R + shell.
   t0 = Now();
   const double default_margin = (o.ehat + o.qhat).upper();
   const double margin = o.margin ? *o.margin : default_margin;
   Q.shell = margin > 0.0 ? margin : default_margin;
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
-  Q.Sstar.note = "smallest R found with inf L > Lhat on the shell R <= |x| <= R + margin";
+  Q.Sstar.note =
+      "upper end: inf L > Lhat proven on the shell R <= |x| <= R + margin, on the annulus out to the "
+      "outer search radius and beyond it; lower end: a point proven in {L <= Lhat}";
   const double sstar_share = deadline_share(0.2);
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
+    // Lhat >= Lhat.lo (attained in B_S): a point z with L(z) <= Lhat.lo proves Sstar >= |z|, and so
+    // do S (B_S lies in {L <= Lhat}) and Sstar_lo.
+    const double tau_lo = Q.Lhat.enclosure.lower();
+    double proven_lo = std::max(o.S.lower(), Sstar_lo);
+    const auto prove_in_sublevel = [&](const Vec& z, const Interval& Lz) {
+      if (!IsEmpty(Lz) && Lz.upper() <= tau_lo) proven_lo = std::max(proven_lo, NormOf(z).lower());
+    };
     const double phase_end = Now() + sstar_share;
+    double search_end = phase_end;  // the radius search of a round leaves half its time to the proof
     std::optional<Vec> below;  // a point found with L <= tau (witness of a refuted shell)
     const auto shell_above = [&](double R) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, search_end - Now()), "Sstar");
       bo.threshold = tau;
       bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold shell
       const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
       Absorb(Q.Sstar, r);
-      if (r.witness && r.witness_value.upper() <= tau &&
-          (!below || r.witness->norm() > below->norm()))
-        below = r.witness;
+      if (r.witness && r.witness_value.upper() <= tau) {
+        prove_in_sublevel(*r.witness, r.witness_value);
+        if (!below || r.witness->norm() > below->norm()) below = r.witness;
+      }
       return r.enclosure.lower() > tau && !r.nan_seen;
     };
     // No shell below Sstar_lo may count: docs/theory.md 2.3's Sstar is sup{|x| : L(x) <= Lhat}, and a
     // shell that a far part of the sublevel set lies beyond would give a radius below it.
+    const double R_first = std::max(o.S.upper(), Sstar_lo);
+    const double R_outer = 64.0 * R_first;  // outer search radius
+    double R_start = R_first;
     double R_fail = std::max(o.S.lower(), Sstar_lo);
     double R_ok = kInf;
-    for (double R = std::max(o.S.upper(), Sstar_lo); R <= 64.0 * std::max(o.S.upper(), Sstar_lo) &&
-                                                       Now() < phase_end;
-         R *= 1.25) {
-      if (shell_above(R)) {
-        R_ok = R;
+    bool enclosed = false;
+    std::string failure;
+    // Each round ends with R_ok proven, or with a point of {L <= tau} beyond it (then the next round
+    // starts from its norm: a far part of the sublevel set), or with a failure.
+    for (int round = 0; round < 16 && !enclosed && failure.empty(); ++round) {
+      R_ok = kInf;
+      search_end = Now() + 0.5 * std::max(0.0, phase_end - Now());
+      for (double R = R_start; R <= 64.0 * R_start && Now() < search_end; R *= 1.25) {
+        if (shell_above(R)) {
+          R_ok = R;
+          break;
+        }
+        R_fail = R;
+      }
+      if (!std::isfinite(R_ok)) {
+        failure = "no shell with L > Lhat found within the budget (from " + std::to_string(R_start) +
+                  " up to 64 times it)";
         break;
       }
-      R_fail = R;
+      // Guess and verify: the double estimate of the sublevel radius from the best point below tau,
+      // raised by half the tolerance, is usually certified at once, which saves the many
+      // bisection steps whose shells lie just above the true radius (the costly ones).
+      if (below && Now() < search_end) {
+        const Vec far = SublevelFarPoint(p, *below, tau, R_ok);
+        const double guess = far.norm() * (1.0 + 0.5 * o.tol);
+        if (guess > R_fail && guess < R_ok && shell_above(guess)) R_ok = guess;
+        const double r_far = NormOf(far).lower();
+        const Interval L_far = p.EncloseL(PointBox(far));
+        prove_in_sublevel(far, L_far);
+        if (r_far > R_fail && r_far < R_ok && L_far.upper() <= tau) R_fail = r_far;
+      }
+      while (R_ok - R_fail > o.tol * R_ok && Now() < search_end) {
+        const double mid = 0.5 * (R_fail + R_ok);
+        if (shell_above(mid)) R_ok = mid;
+        else R_fail = mid;
+      }
+      // The shell is proven; now all of |x| >= R_ok + shell: the annulus out to R_outer, then the
+      // exterior beyond it.
+      const double far_inner = R_ok + Q.shell;
+      std::optional<Vec> beyond;
+      if (far_inner < R_outer) {
+        BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
+        bo.threshold = tau;
+        bo.rel_tol = 0.1 * o.tol;
+        const BnbResult r = Minimize(Lobj, Region::Annulus(n, far_inner, R_outer), bo);
+        Absorb(Q.Sstar, r);
+        if (r.witness && r.witness_value.upper() <= tau) {
+          beyond = r.witness;
+        } else if (!(r.enclosure.lower() > tau && !r.nan_seen)) {
+          failure = "L > Lhat not proven on " + std::to_string(far_inner) + " <= |x| <= " +
+                    std::to_string(R_outer) + " (" + ToString(r.stop) + ")";
+        }
+      }
+      if (!beyond && failure.empty()) {
+        const double R_ext = std::max(R_outer, far_inner);
+        const ExteriorCheck ext = SublevelSetMissesExterior(
+            p, R_ext, tau, std::min(o.max_boxes, kSstarExteriorMaxBoxes), std::max(1e-3, phase_end - Now()));
+        Q.Sstar.boxes += ext.boxes;
+        if (ext.proven) enclosed = true;
+        else if (ext.point) beyond = ext.point;
+        else failure = "L > Lhat not proven on |x| >= " + std::to_string(R_ext) + " (" + ext.reason + ")";
+      }
+      if (beyond) {
+        prove_in_sublevel(*beyond, p.EncloseL(PointBox(*beyond)));
+        below = beyond;
+        R_fail = std::max(R_fail, NormOf(*beyond).lower());
+        R_start = std::max(R_ok, NormOf(*beyond).upper());
+      }
     }
-    // Guess and verify: the double estimate of the sublevel radius from the best point below tau,
-    // raised by half the tolerance, is usually certified at once, which saves the many
-    // bisection steps whose shells lie just above the true radius (the costly ones).
-    if (std::isfinite(R_ok) && below && Now() < phase_end) {
-      const Vec far = SublevelFarPoint(p, *below, tau, R_ok);
-      const double guess = far.norm() * (1.0 + 0.5 * o.tol);
-      if (guess > R_fail && guess < R_ok && shell_above(guess)) R_ok = guess;
-      Interval q(0.0);
-      for (int i = 0; i < n; ++i) q += Square(Interval(far[i]));
-      const double r_far = sqrt(q).lower();
-      if (r_far > R_fail && r_far < R_ok && p.EncloseL(PointBox(far)).upper() <= tau) R_fail = r_far;
-    }
-    while (std::isfinite(R_ok) && R_ok - R_fail > o.tol * R_ok && Now() < phase_end) {
-      const double mid = 0.5 * (R_fail + R_ok);
-      if (shell_above(mid)) R_ok = mid;
-      else R_fail = mid;
-    }
-    if (std::isfinite(R_ok)) {
-      Q.Sstar.enclosure = HullOf(std::min(R_fail, R_ok), R_ok);
+    if (enclosed) {
+      Q.Sstar.enclosure = HullOf(std::min(proven_lo, R_ok), R_ok);
     } else {
-      Q.problems.push_back("Sstar: no shell with L > Lhat found within the budget (up to 64 S)");
+      Q.problems.push_back("Sstar: " + (failure.empty() ? std::string("a part of {L <= Lhat} beyond every radius tried")
+                                                        : failure));
     }
   }
   phase("Sstar", t0);

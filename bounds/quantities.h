@@ -5,10 +5,16 @@
 ///
 /// Geometry, constants ball and choices [C] (documented in the report):
 ///  - Lhat = sup_{|x| <= S} L                                  rigorous side: upper
-///  - Sstar: the smallest R found with inf over the shell R <= |x| <= R + shell of L > Lhat.hi,
-///    shell := margin (below). Sampled states move by at most delta (Mtilde + qbar) per step,
-///    which (H4) keeps below ehat + qhat, so samples starting in {L <= Lhat} cannot cross the shell: they stay in B_Sstar.
-///    (docs/theory.md 2.3 "S* = sup{|x| : L(x) <= Lhat}", restricted to what the proof uses.) upper
+///  - Sstar = sup{|x| : L(x) <= Lhat} (docs/theory.md 2.3.1). Upper end R: proven
+///    inf L > Lhat.hi on all of |x| >= R, in three parts: the shell R <= |x| <= R + shell
+///    (shell := margin, below; R found by bisection), the annulus R + shell <= |x| <= 64 max(S, Sstar_lo)
+///    (branch and bound) and the exterior beyond it (SublevelSetMissesExterior). A point of
+///    {L <= Lhat.hi} found beyond R restarts the search from its norm; when a part is neither proven
+///    nor refuted, Sstar is not enclosed (INCONCLUSIVE, `problems` says which part and why).
+///    Lower end: max of S (B_S lies in {L <= Lhat}), SstarLowerBound and the norms of points z with
+///    L(z) <= Lhat.lo (Lhat.lo is attained in B_S), so it is a proof too (S* >= lower end).
+///    The shell also gives the step argument: sampled states move by at most delta (Mtilde + qbar)
+///    per step, which (H4) keeps below the shell width, so samples in {L <= Lhat} stay in B_Sstar.  upper
 ///  - Lhatstar = sup_{|x| <= Sstar.hi} L                       upper
 ///  - constants ball B_Rc, Rc := Sstar.hi + margin (margin default ehat + qhat, docs/theory.md 2.4
 ///    item 1; the fixed-point condition rho_m >= max{delta (Mtilde + qbar), ebar, r, ...} is
@@ -91,6 +97,29 @@ struct QuantityOptions {
 /// below that value is in the sublevel set, so Sstar >= |z|. Returns S when nothing better is
 /// certified (double search along rays; the bound itself is checked in interval arithmetic).
 double SstarLowerBound(const Problem& p, double S, double seconds);
+
+/// Outcome of SublevelSetMissesExterior.
+struct ExteriorCheck {
+  bool proven = false;       ///< inf of L over {|x| >= R} > tau is proven
+  std::optional<Vec> point;  ///< a point found with L <= tau (interval re-check): refutes
+  long boxes = 0;            ///< boxes evaluated
+  std::string reason;        ///< why nothing was proven (budget, unbounded enclosure); empty if proven
+};
+
+/// Proof that the sublevel set {L <= tau} has no point with |x| >= R (the exterior part of the
+/// Sstar proof, docs/theory.md 2.3.1). |x| >= R implies |x_i| >= R / sqrt(n) for some i, so the 2n
+/// slabs {+-x_i >= c} (c <= R / sqrt(n), rounded down) cover the exterior. Each is bisected depth
+/// first, as a box with infinite ends ([a, inf) at max(2a, a + 1), (-inf, inf) at 0, bounded
+/// sides at the midpoint, the coordinates in turn), and a box is discarded when the outward-rounded
+/// EncloseL of it has lower end > tau (bounds/interval.h: interval arithmetic is a set enclosure
+/// for half-lines too; an empty or unbounded-below value never discards). The lower end of L at
+/// one finite point of each box that is kept is checked against tau: `point` when L <= tau there.
+/// Nothing is proven when max_boxes or `seconds` run out first (typical for L whose natural
+/// extension is unbounded below on half-lines, such as products of two state coordinates).
+ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, long max_boxes, double seconds);
+
+/// Box budget of the exterior part of the Sstar proof in ComputeQuantities.
+inline constexpr long kSstarExteriorMaxBoxes = 20000;
 
 /// Fixed seeds of the counterexample candidates (double sampling; never evidence): the early
 /// search on shat/2 <= |x| <= S and the sampling pass of the wbar phase. Reported in provenance.
