@@ -75,6 +75,7 @@ class WrittenEndi final : public fbv::clf::MinTypeProblem {
   bounds::IMat JacobianFx(const IVec& x, const IVec& u) const override { return Builtin().JacobianFx(x, u); }
 
   Interval lambda_range() const override { return Builtin().lambda_range(); }
+  Interval lambda_inner_range() const override { return Builtin().lambda_inner_range(); }
   bool lambda_periodic() const override { return true; }
   double EvalG(const Vec& x, double lambda) const override {
     return endi::G(State(x), std::cos(lambda), std::sin(lambda));

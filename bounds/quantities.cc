@@ -35,13 +35,17 @@ Interval HullOf(double lo, double hi) {
   return Interval(lo, hi, true);
 }
 
-/// Hull of the gradient boxes of the pieces that can be active (encloses the Clarke gradient).
+/// Hull of the gradient boxes of the pieces that can be active (encloses the Clarke gradient). A
+/// piece whose enclosure is empty in a component (not enclosed, e.g. a sqrt reaching 0) makes
+/// that component empty (bounds::Hull), so that the centred form is not used on the box.
 IVec GradientHull(const Problem& p, const IVec& box) {
   const std::vector<IVec> gs = p.EncloseGradients(box);
   if (gs.empty()) return IVec();
   IVec h = gs[0];
-  for (size_t k = 1; k < gs.size(); ++k)
-    for (int i = 0; i < h.size(); ++i) h[i] = boost::numeric::hull(h[i], gs[k][i]);
+  for (size_t k = 1; k < gs.size(); ++k) {
+    if (gs[k].size() != h.size()) return IVec();
+    for (int i = 0; i < h.size(); ++i) h[i] = Hull(h[i], gs[k][i]);
+  }
   return h;
 }
 

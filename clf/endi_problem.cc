@@ -493,20 +493,27 @@ std::vector<IVec> EndiProblem::EncloseGradients(const IVec& box) const {
       per_cell.push_back(r);
     }
   }
-  // One gradient box per run of adjacent cells (hull of the per-cell enclosures).
+  // One gradient box per run of adjacent cells (hull of the per-cell enclosures). A NaN end (an
+  // empty enclosure) stays NaN, and the component is then empty: never dropped from the hull.
   const double gap = 1e-12;
+  const auto nan_or = [](double a, double b, double v) {
+    return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : v;
+  };
   for (std::size_t i = 0; i < per_cell.size();) {
     std::array<double, 10> h = per_cell[i];
     std::size_t j = i + 1;
     while (j < per_cell.size() && cover.cells[j].lower() <= cover.cells[j - 1].upper() + gap) {
-      for (int r = 0; r < 5; ++r) {
-        h[2 * r] = std::min(h[2 * r], per_cell[j][2 * r]);
-        h[2 * r + 1] = std::max(h[2 * r + 1], per_cell[j][2 * r + 1]);
+      for (int e = 0; e < 10; ++e) {
+        const double a = h[e], b = per_cell[j][e];
+        h[e] = nan_or(a, b, e % 2 == 0 ? std::min(a, b) : std::max(a, b));
       }
       ++j;
     }
     IVec g(5);
-    for (int r = 0; r < 5; ++r) g[r] = Interval(h[2 * r], h[2 * r + 1]);
+    for (int r = 0; r < 5; ++r) {
+      const double lo = h[2 * r], hi = h[2 * r + 1];
+      g[r] = std::isnan(lo) || std::isnan(hi) ? Interval::empty() : Interval(lo, hi);
+    }
     out.push_back(g);
     i = j;
   }
@@ -616,6 +623,10 @@ Vec EndiProblem::ExactFlow(const Vec& x, const Vec& u, const Vec& q, double t) c
 
 Interval EndiProblem::lambda_range() const {
   return Interval(0.0, (Interval(2.0) * bounds::Pi()).upper());
+}
+
+Interval EndiProblem::lambda_inner_range() const {
+  return Interval(0.0, (Interval(2.0) * bounds::Pi()).lower());
 }
 
 double EndiProblem::EvalG(const Vec& x, double lambda) const {

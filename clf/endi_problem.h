@@ -85,6 +85,8 @@ class EndiProblem : public MinTypeProblem {
 
   // Min-type interface (Lambda = [0, 2 pi], periodic), also used by the generic base algorithms.
   bounds::Interval lambda_range() const override;
+  /// [0, down(2 pi)].
+  bounds::Interval lambda_inner_range() const override;
   bool lambda_periodic() const override { return true; }
   double EvalG(const bounds::Vec& x, double lambda) const override;
   bounds::Vec EvalGradXG(const bounds::Vec& x, double lambda) const override;

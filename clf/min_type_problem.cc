@@ -23,50 +23,63 @@ Interval MinTypeProblem::EncloseDGDLambda(const IVec&, const Interval&) const {
   return Interval(-kInf, kInf);
 }
 
+double MinTypeProblem::InsideLambda(double l) const {
+  const Interval inner = lambda_inner_range();
+  const double a = inner.lower(), b = inner.upper();
+  if (lambda_periodic() && b > a && std::isfinite(l)) {
+    const double p = b - a;
+    l = a + std::fmod(std::fmod(l - a, p) + p, p);
+  }
+  return std::clamp(l, a, b);
+}
+
 std::pair<double, double> MinTypeProblem::RefineBasin(const Vec& x, double a, double m,
                                                       double b) const {
+  const auto G = [&](double l) { return EvalG(x, InsideLambda(l)); };
   // Golden section on [a, b] (G is unimodal there for a fine enough grid), keeping m as a start.
   const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
   double lo = a, hi = b;
   double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-  double f1 = EvalG(x, x1), f2 = EvalG(x, x2);
-  double best = m, fbest = EvalG(x, m);
+  double f1 = G(x1), f2 = G(x2);
+  double best = m, fbest = G(m);
   for (int it = 0; it < 200 && hi - lo > 1e-12 * (1.0 + std::abs(lo)); ++it) {
     if (f1 < f2) {
       hi = x2; x2 = x1; f2 = f1;
-      x1 = hi - gr * (hi - lo); f1 = EvalG(x, x1);
+      x1 = hi - gr * (hi - lo); f1 = G(x1);
     } else {
       lo = x1; x1 = x2; f1 = f2;
-      x2 = lo + gr * (hi - lo); f2 = EvalG(x, x2);
+      x2 = lo + gr * (hi - lo); f2 = G(x2);
     }
   }
   for (double c : {x1, x2}) {
-    const double fc = EvalG(x, c);
+    const double fc = G(c);
     if (fc < fbest) { best = c; fbest = fc; }
   }
   // Newton polish on dG/dlambda = 0, accepted only when it stays in [a, b] and does not increase G.
   for (int it = 0; it < 3; ++it) {
     const double h = 1e-5 * (1.0 + std::abs(best));
-    const double d1 = EvalDGDLambda(x, best);
-    const double d2 = (EvalDGDLambda(x, best + h) - EvalDGDLambda(x, best - h)) / (2.0 * h);
+    const double d1 = EvalDGDLambda(x, InsideLambda(best));
+    const double d2 = (EvalDGDLambda(x, InsideLambda(best + h)) - EvalDGDLambda(x, InsideLambda(best - h))) / (2.0 * h);
     if (!(d2 > 0.0)) break;
     const double next = best - d1 / d2;
     if (!(next >= a && next <= b)) break;
-    const double fn = EvalG(x, next);
+    const double fn = G(next);
     if (!(fn <= fbest)) break;
     best = next; fbest = fn;
   }
-  return {best, fbest};
+  return {InsideLambda(best), fbest};
 }
 
 bounds::ClfPoint MinTypeProblem::EvalL(const Vec& x) const {
-  const Interval range = lambda_range();
-  const double a = range.lower(), b = range.upper();
+  // Only parameter values inside Lambda: G at any other value is no upper bound of L.
+  const Interval inner = lambda_inner_range();
+  const double a = inner.lower(), b = inner.upper();
   const bool periodic = lambda_periodic();
   const int n = std::max(options_.grid_points, 8);
   const double h = (b - a) / (periodic ? n : n - 1);
+  const auto grid = [&](int i) { return !periodic && i == n - 1 ? b : std::min(a + h * i, b); };
   std::vector<double> g(n);
-  for (int i = 0; i < n; ++i) g[i] = EvalG(x, a + h * i);
+  for (int i = 0; i < n; ++i) g[i] = EvalG(x, grid(i));
   const double gmin_grid = *std::min_element(g.begin(), g.end());
   const double gmax_grid = *std::max_element(g.begin(), g.end());
 
@@ -81,7 +94,7 @@ bounds::ClfPoint MinTypeProblem::EvalL(const Vec& x) const {
     out.value = gmin_grid;
     const int k = std::max(1, options_.representatives);
     for (int j = 0; j < k; ++j) {
-      const double l = a + (b - a) * j / (periodic ? k : std::max(1, k - 1));
+      const double l = std::clamp(a + (b - a) * j / (periodic ? k : std::max(1, k - 1)), a, b);
       out.lambda_minimizers.push_back(l);
       out.active_gradients.push_back(EvalGradXG(x, l));
     }
@@ -93,15 +106,16 @@ bounds::ClfPoint MinTypeProblem::EvalL(const Vec& x) const {
     const double gp = has_prev ? g[(i + n - 1) % n] : kInf;
     const double gn = has_next ? g[(i + 1) % n] : kInf;
     if (!(g[i] <= gp && g[i] <= gn)) continue;
-    const double li = a + h * i;
-    const double lo = has_prev ? li - h : li, hi = has_next ? li + h : li;
+    const double li = grid(i);
+    // Non-periodic: the basin stays inside [a, b]; periodic: it may cross the wrap point and
+    // RefineBasin evaluates G only at wrapped points.
+    double lo = has_prev ? li - h : li, hi = has_next ? li + h : li;
+    if (!periodic) {
+      lo = std::max(lo, a);
+      hi = std::min(hi, b);
+    }
     if (hi > lo) {
-      auto r = RefineBasin(x, lo, li, hi);
-      if (periodic) {
-        const double p = b - a;
-        r.first = a + std::fmod(std::fmod(r.first - a, p) + p, p);
-      }
-      cands.push_back(r);
+      cands.push_back(RefineBasin(x, lo, li, hi));
     } else {
       cands.emplace_back(li, g[i]);
     }
@@ -131,25 +145,30 @@ LambdaCover MinTypeProblem::EncloseCover(const IVec& box) const {
     int depth;
   };
   const Interval range = lambda_range();
+  const Interval inner = lambda_inner_range();
   const int n0 = std::max(1, options_.initial_cells);
   double ub = kInf;
   bool failed = false;
   int evaluations = 0;
 
-  // Evaluates a cell: lower bound by the natural and the mean-value form; the midpoint's upper
-  // bound improves ub. Returns whether the cell is worth bisecting.
+  // Evaluates a cell: lower bound by the natural and the mean-value form; the upper bound of G at
+  // the point of Lambda nearest to the midpoint improves ub (the midpoint itself, unless the cell
+  // reaches past the inner range: a cell of width 1 ulp at an end has its midpoint at an end of
+  // lambda_range(), which need not lie in Lambda). Returns whether the cell is worth bisecting.
   const auto evaluate = [&](const Interval& lam, double& lb) {
     ++evaluations;
     const Interval gn = EncloseG(box, lam);
     const double mid = bounds::Mid(lam);
     const Interval gm = EncloseG(box, Interval(mid));
     const Interval dg = EncloseDGDLambda(box, lam);
-    if (bounds::IsEmpty(gn) || bounds::IsEmpty(gm)) {
+    const double inside = std::clamp(mid, inner.lower(), inner.upper());
+    const Interval gi = inside == mid ? gm : EncloseG(box, Interval(inside));
+    if (bounds::IsEmpty(gn) || bounds::IsEmpty(gm) || bounds::IsEmpty(gi)) {
       failed = true;
       lb = -kInf;
       return false;
     }
-    ub = std::min(ub, gm.upper());
+    ub = std::min(ub, gi.upper());
     lb = gn.lower();
     if (bounds::IsFinite(dg)) {
       const Interval mv = gm + dg * (lam - Interval(mid));

@@ -4,12 +4,15 @@
 ///   L(x) = min over lambda in Lambda of G(x; lambda),  Lambda = [lambda_lo, lambda_hi] compact,
 /// with G C^1 in x. Subclasses provide G, grad_x G and dG/dlambda in double and as interval
 /// enclosures; the base provides every bounds::Problem member about L:
-///  - EvalL (double): global minimisation over Lambda by a dense grid plus a safeguarded
-///    golden-section / Newton refinement of *every* grid basin, returning every minimiser whose
-///    value is within tolerance of the best (a candidate, not a proof);
+///  - EvalL (double): global minimisation over lambda_inner_range() (values inside Lambda only)
+///    by a dense grid plus a safeguarded golden-section / Newton refinement of *every* grid basin,
+///    returning every minimiser whose value is within tolerance of the best (a candidate, not a
+///    proof; every G it evaluates is G at a point of Lambda, so its value is >= L(x) up to the
+///    rounding of the double evaluation);
 ///  - EncloseL (rigorous): the upper end is the least upper bound of G(box; lambda_j) over
-///    sample points lambda_j in Lambda (L <= G(., lambda_j)); the lower end is the least lower
-///    bound of G(box; cell) over a cover of Lambda by cells. Cells are refined adaptively (natural
+///    sample points lambda_j proven to lie in Lambda (L <= G(., lambda_j) only there: the points
+///    come from lambda_inner_range()); the lower end is the least lower bound of G(box; cell)
+///    over a cover by cells of lambda_range(), an outward enclosure of Lambda. Cells are refined adaptively (natural
 ///    and mean-value forms in lambda) while they may hold the minimum; a cell whose lower bound
 ///    exceeds the best upper bound cannot hold a minimiser for any x in the box and is pruned;
 ///  - EncloseGradients: grad_x G over the surviving cells. By Danskin's theorem the Clarke
@@ -50,9 +53,14 @@ struct LambdaCover {
 /// Abstract min-type problem. Thread-safe for concurrent const calls if the subclass is.
 class MinTypeProblem : public bounds::Problem {
  public:
-  /// Lambda as an interval: the cover is taken over [lower, upper] (use the outward enclosure of
-  /// non-representable ends, e.g. [0, 2 pi]); double evaluations use [Mid-rounded ends].
+  /// An outward enclosure of Lambda = [a, b]: [down(a), up(b)] for ends that are not doubles
+  /// (e.g. [0, up(2 pi)]). Lower bounds of the minimum cover it (docs/theory.md 2.3: the minimum
+  /// over a superset is a lower bound); it may hold doubles outside Lambda.
   virtual bounds::Interval lambda_range() const = 0;
+  /// An inward enclosure of Lambda: [up(a), down(b)], every double of it in Lambda (for ends that
+  /// are doubles, Lambda itself). Upper bounds of the minimum (L(x) <= G(x; lambda) holds only for
+  /// lambda in Lambda) and the double minimisation use only its points. Non-empty.
+  virtual bounds::Interval lambda_inner_range() const = 0;
   /// True when G is periodic in lambda with period width(Lambda) (ENDI: 2 pi); the double
   /// minimisation then wraps around and does not treat the ends as boundary minimisers.
   virtual bool lambda_periodic() const { return false; }
@@ -90,8 +98,13 @@ class MinTypeProblem : public bounds::Problem {
 
  protected:
   /// Refines a candidate basin [a, b] of G(x; .) around m (golden section, then Newton polish on
-  /// dG/dlambda when it stays inside [a, b]); returns (lambda, G).
+  /// dG/dlambda when it stays inside [a, b]); returns (lambda, G) with lambda = InsideLambda(.) of
+  /// the refined point. [a, b] may reach past lambda_inner_range() for a periodic G (a basin
+  /// across the wrap point); G is only ever evaluated at InsideLambda of a point.
   std::pair<double, double> RefineBasin(const bounds::Vec& x, double a, double m, double b) const;
+  /// The point of lambda_inner_range() that stands for l in double evaluations: l wrapped by the
+  /// inner range's width when lambda_periodic(), then clamped to the inner range.
+  double InsideLambda(double l) const;
 
  private:
   MinTypeOptions options_;

@@ -307,10 +307,14 @@ std::uint64_t NextProblemId() {
 /// clf: {min_over: ..., expression: G}: L(x) = min over lambda of G(x; lambda).
 class MinClfProblem final : public FileDynamics<MinTypeProblem> {
  public:
-  MinClfProblem(FileSystem sys, std::string clf_text, Program G, Interval range, bool periodic)
-      : FileDynamics(std::move(sys), std::move(clf_text)), G_(std::move(G)), range_(range), periodic_(periodic) {}
+  /// `range` and `inner_range`: the outward and the inward enclosure of the file's real range.
+  MinClfProblem(FileSystem sys, std::string clf_text, Program G, Interval range, Interval inner_range,
+                bool periodic)
+      : FileDynamics(std::move(sys), std::move(clf_text)), G_(std::move(G)), range_(range),
+        inner_range_(inner_range), periodic_(periodic) {}
 
   Interval lambda_range() const override { return range_; }
+  Interval lambda_inner_range() const override { return inner_range_; }
   bool lambda_periodic() const override { return periodic_; }
 
   double EvalG(const Vec& x, double lambda) const override {
@@ -430,7 +434,8 @@ class MinClfProblem final : public FileDynamics<MinTypeProblem> {
 
  private:
   Program G_;  // inputs (x, lambda); lambda is a late input
-  Interval range_;
+  Interval range_;        // [down(a), up(b)]: lower bounds of the minimum cover it
+  Interval inner_range_;  // [up(a), down(b)]: upper bounds only at its points
   bool periodic_;
   std::uint64_t id_ = NextProblemId();
 };
@@ -667,7 +672,7 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     DeclareNames(lc, r, state, nullptr, sys, params);
     const YAML::Node min_over = clf["min_over"];
     std::string lambda_name;
-    Interval range;
+    Interval range, inner_range;
     Constant lo, hi;
     if (min_over) {
       r.Map(min_over, "clf.min_over");
@@ -685,7 +690,10 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
       if (!(lo.enclosure.upper() < hi.enclosure.lower()))
         r.Fail(rn, "empty lambda range [" + FormatConstant(lo) + ", " + FormatConstant(hi) +
                        "]: the lower end must be smaller than the upper end");
+      // The real range [a, b] lies between the two: a cell of the outer range may hold doubles
+      // outside [a, b] (G there bounds no minimum from above), every double of the inner one is in it.
       range = Interval(lo.enclosure.lower(), hi.enclosure.upper());
+      inner_range = Interval(lo.enclosure.upper(), hi.enclosure.lower());
     }
     std::vector<std::string> lets;
     if (const YAML::Node let = clf["let"]) {
@@ -727,7 +735,7 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
       clf_text += "min over " + lambda_name + " in [" + min_over["range"][0].Scalar() + ", " + min_over["range"][1].Scalar() + "] of G, G = " + text;
       if (!lets.empty()) clf_text += " with " + Join(lets, ", ");
       if (periodic) clf_text += " (periodic in " + lambda_name + ")";
-      problem = std::make_unique<MinClfProblem>(std::move(sys), clf_text, prog, range, periodic);
+      problem = std::make_unique<MinClfProblem>(std::move(sys), clf_text, prog, range, inner_range, periodic);
     } else {
       clf_text += text;
       if (!lets.empty()) clf_text += " with " + Join(lets, ", ");

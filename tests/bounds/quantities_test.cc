@@ -134,5 +134,53 @@ TEST(QuantitiesTest, SpectralNormOfPointMatrices) {
   }
 }
 
+// docs/theory.md 2.3 (Clarke bound) and issue 17: an empty gradient enclosure of one piece that can
+// be active means "not enclosed", never "no such piece". L(x) = min(G1, G2) on x' = u, U = [-1, 1],
+// with G1 = 4 (gradient 0) and G2 = 1 - sqrt|x - 1/3|, whose gradient is unbounded at x = 1/3 and is
+// reported empty on boxes that contain 1/3 (as the interval derivative 1 / (2 sqrt 0) of a problem
+// file can be). G2 <= 1 < G1, so L = G2 and Lhat = sup_{|x| <= 1} L = L(1/3) = 1, at a point that is
+// never a box centre. Dropping the empty piece leaves the gradient [0, 0] on those boxes, and the
+// centred form of each is L(centre) < 1: Lhat's rigorous upper end fell below the true value.
+class EmptyGradientPieceProblem : public test::CallbackProblem {
+ public:
+  EmptyGradientPieceProblem() {
+    name_ = "empty-gradient-piece";
+    U_ = {Interval(-1.0, 1.0)};
+    f_ = [](const Vec&, const Vec& u) -> Vec { return u; };
+    fi_ = [](const IVec&, const IVec& u) -> IVec { return u; };
+    jac_ = [](const IVec&, const IVec&) { IMat J(1, 1); J(0, 0) = Interval(0.0); return J; };
+    G_ = [](const Vec&) { return Mat::Ones(1, 1); };
+    L_ = [](const Vec& x) { return std::min(4.0, 1.0 - std::sqrt(std::abs(x[0] - 1.0 / 3.0))); };
+    grad_ = [](const Vec& x) -> Vec {
+      const double d = x[0] - 1.0 / 3.0;
+      return Vec::Constant(1, d > 0.0 ? -0.5 / std::sqrt(d) : 0.5 / std::sqrt(-d));
+    };
+    Li_ = [](const IVec& x) { return Interval(1.0) - sqrt(abs(x[0] - Third())); };
+  }
+  std::vector<IVec> EncloseGradients(const IVec& box) const override {
+    const Interval d = box[0] - Third();
+    IVec flat(1), steep(1);
+    flat[0] = Interval(0.0);
+    if (d.lower() > 0.0) steep[0] = -Interval(1.0) / (Interval(2.0) * sqrt(d));
+    else if (d.upper() < 0.0) steep[0] = Interval(1.0) / (Interval(2.0) * sqrt(-d));
+    else steep[0] = Interval::empty();
+    return {flat, steep};
+  }
+
+ private:
+  static Interval Third() { return Interval(1.0) / Interval(3.0); }
+};
+
+TEST(QuantitiesTest, EmptyGradientOfAPieceIsNotDropped) {
+  const EmptyGradientPieceProblem p;
+  QuantityOptions o = SeedExampleOptions(1e-6);
+  o.budget_seconds = 4.0;
+  const Quantities q = ComputeQuantities(p, o);
+  ASSERT_TRUE(q.Lhat.ok()) << q.Lhat.stop;
+  EXPECT_GE(q.Lhat.rigorous(), 1.0) << "Lhat = [" << q.Lhat.enclosure.lower() << ", "
+                                    << q.Lhat.enclosure.upper() << "], sup L = 1 at x = 1/3";
+  EXPECT_TRUE(Contains(q.Lhat, 1.0));
+}
+
 }  // namespace
 }  // namespace fbv::bounds
