@@ -251,6 +251,24 @@ std::string ToString(BnbStop stop) {
   return "unknown";
 }
 
+std::string ToString(BudgetStop stop) {
+  switch (stop) {
+    case BudgetStop::kNotRun: return "not run";
+    case BudgetStop::kConverged: return "converged";
+    case BudgetStop::kBoxes: return "boxes";
+    case BudgetStop::kSeconds: return "seconds";
+  }
+  return "unknown";
+}
+
+BudgetStop BudgetOf(BnbStop stop) {
+  if (stop == BnbStop::kBoxBudget) return BudgetStop::kBoxes;
+  if (stop == BnbStop::kTimeBudget) return BudgetStop::kSeconds;
+  return BudgetStop::kConverged;
+}
+
+BudgetStop Worse(BudgetStop a, BudgetStop b) { return static_cast<int>(a) >= static_cast<int>(b) ? a : b; }
+
 Region Region::Ball(int n, double R, const std::vector<Interval>& extra) {
   Region r;
   r.kind = Kind::kBall;

@@ -19,6 +19,14 @@
 /// Parallel: each round pops a batch of the best boxes, bisects them and evaluates the children on
 /// all cores (oneTBB). The callbacks must be thread-safe (bounds::Problem is, for const calls).
 ///
+/// Determinism: the batch size is fixed (BnbOptions::batch, not the number of threads), each child
+/// is evaluated into its own slot, and the results are absorbed into the queue in the order of the
+/// slots. So for callbacks that are functions of their argument, the result after a given number
+/// of boxes (enclosure, witness, counts) is the same bit for bit with 1 or many threads and does
+/// not depend on thread scheduling. Only the wall-clock budget depends on the machine: with
+/// max_seconds = infinity a search stops on its tolerance, its decision or max_boxes alone, and
+/// two runs on any machine give identical results (tests/bounds/branch_and_bound_test.cc).
+///
 /// Progress: with BnbOptions::progress, each search is one phase (`progress_label`, counted in
 /// boxes out of max_boxes, ETA from the box and time budgets) and each round updates the count
 /// and the gap hi - lo from the round's thread (one relaxed store and one clock read per round).
@@ -73,8 +81,8 @@ struct Objective {
 struct BnbOptions {
   double abs_tol = 1e-12;     ///< stop when hi - lo <= abs_tol ...
   double rel_tol = 1e-6;      ///< ... or hi - lo <= rel_tol * max(|lo|, |hi|)
-  long max_boxes = 2000000;   ///< box budget (boxes evaluated)
-  double max_seconds = 10.0;  ///< wall-clock budget
+  long max_boxes = 2000000;   ///< box budget (boxes evaluated; checked before each round of 2 batch)
+  double max_seconds = 10.0;  ///< wall-clock budget; infinity: none (deterministic, see file comment)
   double min_width = 1e-13;   ///< boxes whose widest side is narrower are not bisected
   int batch = 64;             ///< boxes bisected per parallel round
   bool parallel = true;       ///< use all cores (oneTBB)
@@ -94,6 +102,19 @@ struct BnbOptions {
 /// Why the search stopped.
 enum class BnbStop { kConverged, kDecided, kBoxBudget, kTimeBudget, kNotBisectable, kEmptyRegion };
 std::string ToString(BnbStop stop);
+
+/// Which budget ended a computation made of one or more searches ("boxes first, seconds second").
+/// kConverged: no budget did (every search converged, was decided, or ran out of bisectable boxes;
+/// BnbStop says which). kBoxes: a box budget did (reproducible: the same on every machine).
+/// kSeconds: the wall clock did (the result depends on the machine and its load).
+enum class BudgetStop { kNotRun, kConverged, kBoxes, kSeconds };
+/// "not run", "converged", "boxes", "seconds".
+std::string ToString(BudgetStop stop);
+/// kBoxes for kBoxBudget, kSeconds for kTimeBudget, kConverged otherwise.
+BudgetStop BudgetOf(BnbStop stop);
+/// The one to report for a computation made of two parts: not run < converged < boxes < seconds
+/// (one part stopped by the clock makes the whole depend on it).
+BudgetStop Worse(BudgetStop a, BudgetStop b);
 
 /// Result of Maximize / Minimize: an enclosure of sup (or inf) of f over the region.
 struct BnbResult {

@@ -197,8 +197,14 @@ std::optional<std::string> CertifyOptions::Validate() const {
   if (!positive(alpha)) return "--alpha must be a finite number > 0";
   if (S && s && !(s->upper() < S->lower())) return "--s must be smaller than --S";
   if (!(tol > 0.0 && tol < 1.0)) return "--tol must be in (0, 1)";
-  if (!(budget_seconds > 0.0 && std::isfinite(budget_seconds))) return "--budget-seconds must be > 0";
+  if (!(budget_seconds > 0.0) || (std::isinf(budget_seconds) && !max_boxes))
+    return "--budget-seconds must be > 0";
+  if (max_boxes && *max_boxes < 1) return "--max-boxes must be >= 1";
   return std::nullopt;
+}
+
+bool CertifyResult::reproducible() const {
+  return quantities.reproducible() && !(euler_decay && euler_decay->stopped_by == BudgetStop::kSeconds);
 }
 
 const MethodTable& CertifyResult::table() const {
@@ -225,6 +231,8 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   r.qhat = o.qhat ? *o.qhat : r.s / Interval(8.0);
   r.r = o.r ? *o.r : Interval(def.r);
   r.alpha = o.alpha ? *o.alpha : Interval(def.alpha);
+  r.max_boxes = o.max_boxes;
+  r.budget_seconds = o.budget_seconds;
 
   QuantityOptions qo;
   qo.S = r.S;
@@ -237,6 +245,7 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   qo.progress = o.progress;
   qo.stop_at_counterexample = o.stop_at_counterexample;
   qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
+  if (o.max_boxes) qo.max_boxes = *o.max_boxes;
   r.quantities = ComputeQuantities(p, qo);
   r.phase_seconds = r.quantities.phase_seconds;
   r.counterexample = r.quantities.violation;
@@ -286,12 +295,14 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
     bo.progress = o.progress;
     bo.progress_label = "A2";
     bo.max_seconds = std::max(0.05, o.budget_seconds - (Now() - t_start));
+    if (o.max_boxes) bo.max_boxes = *o.max_boxes;
     bo.threshold = r.quantities.wbar.enclosure.lower() / 2.0;
     const double inner = (Interval(r.quantities.sstar.enclosure.lower()) / Interval(2.0)).lower();
     const BnbResult res = Minimize(f, Region::Annulus(p.n(), inner, r.quantities.Rc), bo);
     a2.boxes = res.boxes_processed;
     a2.seconds = res.seconds;
     a2.stop = ToString(res.stop);
+    a2.stopped_by = BudgetOf(res.stop);
     a2.enclosure = IsEmpty(res.enclosure) ? res.enclosure
                                           : Interval(res.enclosure.lower(), kInf, true);
     // ok() needs finite ends: keep the certified lower end with the threshold as the upper.
@@ -326,7 +337,8 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
       std::string context = "find-S step " + std::to_string(out.trials.size() + 1) + "/" +
                             std::to_string(max_trials) + ", S = " + S_text;
       if (!out.trials.empty()) context += ", last " + ToString(out.trials.back().verdict);
-      context += ", " + FormatDuration(std::max(0.0, budget_seconds - (Now() - t_start))) + " left";
+      if (std::isfinite(budget_seconds))
+        context += ", " + FormatDuration(std::max(0.0, budget_seconds - (Now() - t_start))) + " left";
       o.progress->SetContext(context);
     }
     CertifyResult r = Certify(p, co);
@@ -336,10 +348,13 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
     tr.reason = r.certificate.reason;
     tr.seconds = r.seconds;
     tr.wbar_lower = r.quantities.wbar.ok() ? r.quantities.wbar.enclosure.lower() : std::nan("");
+    tr.reproducible = r.reproducible();
     out.trials.push_back(tr);
     return r;
   };
-  const auto time_left = [&] { return budget_seconds - (Now() - t_start) > 0.5 * co.budget_seconds; };
+  const auto time_left = [&] {
+    return std::isinf(budget_seconds) || budget_seconds - (Now() - t_start) > 0.5 * co.budget_seconds;
+  };
   double lo = s;      // largest S known certified (s itself is the trivial lower end)
   double hi = S0;     // smallest S known not certified
   CertifyResult first = trial(S0);

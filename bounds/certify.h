@@ -33,7 +33,13 @@ struct CertifyOptions {
   std::optional<Interval> S, s, ehat, qhat, delta, r, alpha;
   std::optional<double> margin;   ///< Rc = Sstar + margin (default ehat + qhat)
   double tol = 1e-3;              ///< relative tolerance of the searches
-  double budget_seconds = 8.0;    ///< wall-clock budget of one certification
+  /// Wall-clock budget of one certification; infinity (only with max_boxes): the clock is not
+  /// consulted and the result is the same on every machine and with 1 or many threads.
+  double budget_seconds = 8.0;
+  /// Deterministic budget: the boxes of each branch and bound (every quantity search and A2).
+  /// Unset: the defaults of QuantityOptions (4e6) and BnbOptions (2e6). Boxes first, seconds
+  /// second: a search stops on whichever budget it reaches first, and says which (stopped_by).
+  std::optional<long> max_boxes;
   bool parallel = true;
   /// See QuantityOptions::stop_at_counterexample (FindS sets it for its trials).
   bool stop_at_counterexample = false;
@@ -60,6 +66,11 @@ struct CertifyResult {
   Interval ebar = Interval::empty(), qbar = Interval::empty();  ///< the certified pair (lower ends)
   double seconds = 0.0;
   std::vector<std::pair<std::string, double>> phase_seconds;
+  std::optional<long> max_boxes;  ///< CertifyOptions::max_boxes
+  double budget_seconds = 0.0;    ///< CertifyOptions::budget_seconds (infinity: no clock)
+  /// True when no search, sampling pass or A2 check was ended by the clock (the numbers then
+  /// depend only on the options, not on the machine or the threads).
+  bool reproducible() const;
   /// The table of the selected method.
   const MethodTable& table() const;
 };
@@ -74,6 +85,7 @@ struct FindSTrial {
   std::string reason;
   double seconds = 0.0;
   double wbar_lower = 0.0;
+  bool reproducible = true;  ///< CertifyResult::reproducible() of the trial
 };
 
 /// Result of the search for the largest certified S.
@@ -89,6 +101,8 @@ struct FindSResult {
 /// Bisection on certified verdicts for the largest S in (s, S0], S0 = options.S or the problem's
 /// S (grown by 1.5x while certified, at most 4 times). Each trial gets an equal share of
 /// `budget_seconds`; stops after `max_trials` trials or when the bracket is within 1 %.
+/// budget_seconds = infinity (with options.max_boxes): every trial runs without a clock, and
+/// the search ends on max_trials and the bracket alone (deterministic).
 FindSResult FindS(const Problem& p, const CertifyOptions& options, double budget_seconds,
                   int max_trials = 10);
 

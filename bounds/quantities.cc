@@ -157,6 +157,14 @@ void Absorb(Quantity& q, const BnbResult& r) {
   q.boxes += r.boxes_processed;
   q.seconds += r.seconds;
   q.stop = ToString(r.stop);
+  q.stopped_by = Worse(q.stopped_by, BudgetOf(r.stop));
+}
+
+/// Now() < end; otherwise records that the clock ended `q`'s phase loop and returns false.
+bool BeforeDeadline(double end, Quantity& q) {
+  if (Now() < end) return true;
+  q.stopped_by = Worse(q.stopped_by, BudgetStop::kSeconds);
+  return false;
 }
 
 BnbOptions SearchOptions(const QuantityOptions& o, double seconds, const char* label) {
@@ -189,6 +197,13 @@ double Quantity::rigorous() const {
 
 std::vector<const Quantity*> Quantities::All() const {
   return {&Lhat, &Sstar, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
+}
+
+bool Quantities::reproducible() const {
+  if (!clock_stopped.empty()) return false;
+  for (const Quantity* q : All())
+    if (q->stopped_by == BudgetStop::kSeconds) return false;
+  return true;
 }
 
 Interval SpectralNormBound(const IMat& J) {
@@ -303,7 +318,7 @@ BnbResult EncloseLipf(const Problem& p, double R, const BnbOptions& options, boo
   return Maximize(f, u_free ? Region::Ball(n, R) : Region::Ball(n, R, p.input_box()), options);
 }
 
-double SstarLowerBound(const Problem& p, double S, double seconds) {
+double SstarLowerBound(const Problem& p, double S, double seconds, bool* clock_stopped) {
   const int n = p.n();
   const double end = Now() + seconds;
   std::mt19937_64 gen(kEarlySearchSeed + 1);
@@ -318,14 +333,21 @@ double SstarLowerBound(const Problem& p, double S, double seconds) {
   // Lhat >= L at points of the sphere of radius S (and its inside).
   const Region ball = Region::Ball(n, S);
   double tau = -kInf;
-  for (int k = 0; k < 50 * n && Now() < end; ++k) {
+  bool cut = false;
+  const auto time_left = [&] {
+    if (Now() < end) return true;
+    cut = true;
+    return false;
+  };
+  for (int k = 0; k < 50 * n && time_left(); ++k) {
     Vec y = direction() * (S * (1.0 - 1e-12));
     if (!ball.CertainlyContains(y)) continue;
     tau = std::max(tau, p.EncloseL(PointBox(y)).lower());
   }
+  if (clock_stopped) *clock_stopped = cut;
   if (!std::isfinite(tau)) return S;
   double best = S;
-  for (int k = 0; k < 20 * n && Now() < end; ++k) {
+  for (int k = 0; k < 20 * n && time_left(); ++k) {
     const Vec d = direction();
     double lo = 0.0, hi = 64.0 * S;
     if (p.L(hi * d) <= tau) continue;
@@ -340,6 +362,7 @@ double SstarLowerBound(const Problem& p, double S, double seconds) {
     for (int i = 0; i < n; ++i) q += Square(Interval(z[i]));
     best = std::max(best, sqrt(q).lower());
   }
+  if (clock_stopped) *clock_stopped = cut;
   return best;
 }
 
@@ -393,12 +416,15 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   double t0 = Now();
   // Sstar >= Sstar_lo (a certified point of {L <= Lhat} at that norm): the early search may place
   // counterexamples up to it, so the Sstar search below starts there too.
-  const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds);
+  bool clock_cut = false;
+  const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds, &clock_cut);
+  if (clock_cut) Q.clock_stopped.push_back("Sstar lower bound");
   {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
     const double outer = std::max(o.S.lower(), Sstar_lo);
     // First B_S (the counterexample a user expects to see), then out to Sstar_lo.
     const double end = Now() + 0.2 * o.budget_seconds;
+    bool early_cut = false;
     std::mt19937_64 gen(kEarlySearchSeed);
     std::normal_distribution<double> n01;
     std::uniform_real_distribution<double> u01;
@@ -410,7 +436,11 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
                                         "that norm)"
                                   : "shat/2 <= |x| <= S";
       const Region early = Region::Annulus(n, std::max(lo, inner * (1.0 + 1e-12)), hi);
-      for (int k = 0; k < 500 * n && !Q.violation && Now() < end; ++k) {
+      for (int k = 0; k < 500 * n && !Q.violation; ++k) {
+        if (!(Now() < end)) {
+          early_cut = true;
+          break;
+        }
         Vec x(n);
         for (int i = 0; i < n; ++i) x[i] = n01(gen);
         const double nx = x.norm();
@@ -421,6 +451,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
       }
     }
+    if (early_cut) Q.clock_stopped.push_back("counterexample search");
   }
   phase("counterexample search", t0);
   if (o.stop_at_counterexample && Q.violation) {
@@ -438,6 +469,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.wbar.witness = Q.violation->x;
     Q.wbar.enclosure = HullOf(-kInf, -Q.violation->min_dini.lower());
     Q.wbar.stop = "counterexample";
+    Q.wbar.stopped_by = BudgetStop::kConverged;
     Q.wbar.note = "w(x) <= -lo min_u D at the counterexample (the other quantities were not run)";
     return Q;
   }
@@ -484,7 +516,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     double R_fail = std::max(o.S.lower(), Sstar_lo);
     double R_ok = kInf;
     for (double R = std::max(o.S.upper(), Sstar_lo); R <= 64.0 * std::max(o.S.upper(), Sstar_lo) &&
-                                                       Now() < phase_end;
+                                                       BeforeDeadline(phase_end, Q.Sstar);
          R *= 1.25) {
       if (shell_above(R)) {
         R_ok = R;
@@ -495,7 +527,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     // Guess and verify: the double estimate of the sublevel radius from the best point below tau,
     // raised by half the tolerance, is usually certified at once, which saves the many
     // bisection steps whose shells lie just above the true radius (the costly ones).
-    if (std::isfinite(R_ok) && below && Now() < phase_end) {
+    if (std::isfinite(R_ok) && below && BeforeDeadline(phase_end, Q.Sstar)) {
       const Vec far = SublevelFarPoint(p, *below, tau, R_ok);
       const double guess = far.norm() * (1.0 + 0.5 * o.tol);
       if (guess > R_fail && guess < R_ok && shell_above(guess)) R_ok = guess;
@@ -504,7 +536,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       const double r_far = sqrt(q).lower();
       if (r_far > R_fail && r_far < R_ok && p.EncloseL(PointBox(far)).upper() <= tau) R_fail = r_far;
     }
-    while (std::isfinite(R_ok) && R_ok - R_fail > o.tol * R_ok && Now() < phase_end) {
+    while (std::isfinite(R_ok) && R_ok - R_fail > o.tol * R_ok && BeforeDeadline(phase_end, Q.Sstar)) {
       const double mid = 0.5 * (R_fail + R_ok);
       if (shell_above(mid)) R_ok = mid;
       else R_fail = mid;
@@ -633,6 +665,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.shat = MakeQuantity("shat", RigorousSide::kLower);
   Q.shat.enclosure = o.s - o.ehat - o.qhat;
   Q.shat.stop = "exact";
+  Q.shat.stopped_by = BudgetStop::kConverged;
   Q.shat.note = "s - ehat - qhat (E10)";
   if (!(Q.shat.enclosure.lower() > 0.0)) Q.problems.push_back("shat = s - ehat - qhat is not > 0");
 
@@ -671,7 +704,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     if (ball_below(rho_fail)) {
       rho_ok = rho_fail;
     } else {
-      while (rho_fail - rho_ok > o.tol * rho_fail && Now() < phase_end) {
+      while (rho_fail - rho_ok > o.tol * rho_fail && BeforeDeadline(phase_end, Q.sstar)) {
         const double mid = rho_ok > 0.0 ? 0.5 * (rho_ok + rho_fail) : 0.5 * rho_fail;
         if (ball_below(mid)) rho_ok = mid;
         else rho_fail = mid;
@@ -698,7 +731,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     std::normal_distribution<double> n01;
     std::uniform_real_distribution<double> u01;
     const int samples = 400 * n;
-    for (int k = 0; k < samples && !Q.violation && Now() < phase_end; ++k) {
+    for (int k = 0; k < samples && !Q.violation && BeforeDeadline(phase_end, Q.wbar); ++k) {
       Vec x(n);
       for (int i = 0; i < n; ++i) x[i] = n01(gen);
       const double nx = x.norm();
@@ -732,6 +765,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
                                          -Q.violation->min_dini.lower()),
                                 -Q.violation->min_dini.lower());
       if (Q.wbar.stop == "not run") Q.wbar.stop = "counterexample";
+      Q.wbar.stopped_by = Worse(Q.wbar.stopped_by, BudgetStop::kConverged);
     }
   }
   phase("wbar", t0);

@@ -48,6 +48,10 @@ struct Quantity {
   long boxes = 0;
   double seconds = 0.0;
   std::string stop = "not run";  ///< stop reason of the last search ("converged", "time-limit", ...)
+  /// Which budget ended the searches of this quantity, over all of them and the phase's own loop
+  /// (the Sstar and sstar bisections): seconds if the clock cut any short, else boxes if a box
+  /// budget did, else converged.
+  BudgetStop stopped_by = BudgetStop::kNotRun;
   std::string note;              ///< method of computation, limitations
   /// True when both ends are finite (an empty / NaN / unbounded enclosure never certifies).
   bool ok() const { return IsFinite(enclosure); }
@@ -76,8 +80,11 @@ struct QuantityOptions {
   /// (the Sstar shell then keeps the width ehat + qhat).
   std::optional<double> margin;
   double tol = 1e-3;             ///< relative tolerance of every search
-  double budget_seconds = 10.0;  ///< total wall-clock budget, split over the phases
-  long max_boxes = 4000000;      ///< per search
+  /// Total wall-clock budget, split over the phases. Infinity: none, so that every search and
+  /// sampling pass ends on its own counts (max_boxes, its sample count, its tolerance) and the
+  /// result is the same on every machine and with any number of threads (the deterministic budget).
+  double budget_seconds = 10.0;
+  long max_boxes = 4000000;      ///< box budget of each branch and bound (one per search)
   bool parallel = true;
   /// Optional progress reporter (not owned): each search is a phase named after its quantity.
   Progress* progress = nullptr;
@@ -90,7 +97,8 @@ struct QuantityOptions {
 /// Lhat >= the lower end of L at sampled points of B_S, and a point z whose enclosure of L lies
 /// below that value is in the sublevel set, so Sstar >= |z|. Returns S when nothing better is
 /// certified (double search along rays; the bound itself is checked in interval arithmetic).
-double SstarLowerBound(const Problem& p, double S, double seconds);
+/// `clock_stopped` (optional) is set when `seconds` ran out before the fixed sample counts.
+double SstarLowerBound(const Problem& p, double S, double seconds, bool* clock_stopped = nullptr);
 
 /// Fixed seeds of the counterexample candidates (double sampling; never evidence): the early
 /// search on shat/2 <= |x| <= S and the sampling pass of the wbar phase. Reported in provenance.
@@ -108,8 +116,14 @@ struct Quantities {
   std::vector<std::string> problems;        ///< reasons a quantity could not be computed
   /// Wall time per phase, in seconds (for provenance).
   std::vector<std::pair<std::string, double>> phase_seconds;
+  /// Sampling passes that the wall clock ended before their fixed counts ("counterexample search",
+  /// "Sstar lower bound"); the quantities record their own clock stops in Quantity::stopped_by.
+  std::vector<std::string> clock_stopped;
   /// The quantities in the order of docs/theory.md 2.2.
   std::vector<const Quantity*> All() const;
+  /// True when no search and no sampling pass was ended by the clock: the same options then give
+  /// the same numbers on every machine.
+  bool reproducible() const;
 };
 
 /// Rigorous upper / lower bounds of the spectral norm of every matrix in the interval matrix J:

@@ -2,8 +2,11 @@
 #include "bounds/branch_and_bound.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <cstdio>
 #include <random>
 
@@ -125,6 +128,77 @@ TEST(BranchAndBoundTest, BallTimesInputBox) {
 TEST(BranchAndBoundTest, InvalidRegionThrows) {
   Region reg = Region::Annulus(2, 2.0, 1.0);
   EXPECT_THROW(Maximize(SquaredNorm(), reg, BnbOptions{}), std::invalid_argument);
+}
+
+// The result at a given box count must not depend on the threads: the batch size is fixed, each
+// child is evaluated into its own slot and absorbed in slot order (branch_and_bound.h). A
+// function with many local maxima over a 3-D annulus times a box, stopped by the box budget long
+// before convergence, with the clock off (max_seconds = infinity).
+Objective Bumpy() {
+  Objective f;
+  f.enclose = [](const IVec& b) {
+    return sin(Interval(7.0) * b[0]) * cos(Interval(5.0) * b[1]) + b[2] * b[3] - Square(b[1]);
+  };
+  f.gradient = [](const IVec& b) -> IVec {
+    IVec g(4);
+    g[0] = Interval(7.0) * cos(Interval(7.0) * b[0]) * cos(Interval(5.0) * b[1]);
+    g[1] = -Interval(5.0) * sin(Interval(7.0) * b[0]) * sin(Interval(5.0) * b[1]) - Interval(2.0) * b[1];
+    g[2] = b[3];
+    g[3] = b[2];
+    return g;
+  };
+  return f;
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+::testing::AssertionResult Identical(const BnbResult& a, const BnbResult& b) {
+  if (!SameBits(a.enclosure.lower(), b.enclosure.lower()) || !SameBits(a.enclosure.upper(), b.enclosure.upper()))
+    return ::testing::AssertionFailure() << "enclosures [" << a.enclosure.lower() << ", " << a.enclosure.upper()
+                                         << "] and [" << b.enclosure.lower() << ", " << b.enclosure.upper() << "]";
+  if (a.boxes_processed != b.boxes_processed || a.max_queue != b.max_queue || a.stop != b.stop)
+    return ::testing::AssertionFailure() << "boxes " << a.boxes_processed << " / " << b.boxes_processed << ", queue "
+                                         << a.max_queue << " / " << b.max_queue;
+  if (a.witness.has_value() != b.witness.has_value() || (a.witness && *a.witness != *b.witness))
+    return ::testing::AssertionFailure() << "different witnesses";
+  return ::testing::AssertionSuccess();
+}
+
+TEST(BranchAndBoundTest, ResultAtABoxBudgetIsTheSameWithAnyNumberOfThreads) {
+  BnbOptions o;
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.max_boxes = 10000;
+  o.max_seconds = std::numeric_limits<double>::infinity();
+  const Region region = Region::Annulus(3, 0.25, 2.0, {Interval(-1.0, 1.5)});
+  o.parallel = false;
+  const BnbResult serial = Maximize(Bumpy(), region, o);
+  EXPECT_EQ(serial.stop, BnbStop::kBoxBudget);
+  EXPECT_EQ(BudgetOf(serial.stop), BudgetStop::kBoxes);
+  EXPECT_GE(serial.boxes_processed, o.max_boxes);
+  EXPECT_LT(serial.boxes_processed, o.max_boxes + 2 * o.batch + 1);
+  EXPECT_GT(Width(serial.enclosure), 0.0);  // stopped by the budget, not converged
+  o.parallel = true;
+  for (const std::size_t threads : {1, 2, 4}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    for (int run = 0; run < 2; ++run) EXPECT_TRUE(Identical(Maximize(Bumpy(), region, o), serial)) << threads;
+    const BnbResult low = Minimize(Bumpy(), region, o);
+    o.parallel = false;
+    EXPECT_TRUE(Identical(Minimize(Bumpy(), region, o), low)) << threads;
+    o.parallel = true;
+  }
+}
+
+TEST(BranchAndBoundTest, BudgetStopsRankSecondsAboveBoxesAboveConverged) {
+  EXPECT_EQ(BudgetOf(BnbStop::kTimeBudget), BudgetStop::kSeconds);
+  EXPECT_EQ(BudgetOf(BnbStop::kConverged), BudgetStop::kConverged);
+  EXPECT_EQ(BudgetOf(BnbStop::kDecided), BudgetStop::kConverged);
+  EXPECT_EQ(BudgetOf(BnbStop::kNotBisectable), BudgetStop::kConverged);
+  EXPECT_EQ(Worse(BudgetStop::kBoxes, BudgetStop::kSeconds), BudgetStop::kSeconds);
+  EXPECT_EQ(Worse(BudgetStop::kSeconds, BudgetStop::kConverged), BudgetStop::kSeconds);
+  EXPECT_EQ(Worse(BudgetStop::kConverged, BudgetStop::kBoxes), BudgetStop::kBoxes);
+  EXPECT_EQ(Worse(BudgetStop::kNotRun, BudgetStop::kConverged), BudgetStop::kConverged);
+  EXPECT_EQ(ToString(BudgetStop::kBoxes), "boxes");
 }
 
 }  // namespace

@@ -4,11 +4,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+
 #include "tests/bounds/test_problems.h"
 
 namespace fbv::bounds {
 namespace {
 
+constexpr double kNoClock = std::numeric_limits<double>::infinity();
+
+/// docs/theory.md section 8 under the deterministic budget (boxes per search, no clock), so that
+/// the numbers compared below are the same on every machine and under any load.
 CertifyOptions Seed(const std::string& method) {
   CertifyOptions o;
   o.method = method;
@@ -17,7 +24,8 @@ CertifyOptions Seed(const std::string& method) {
   o.ehat = Exact(1, 20);
   o.qhat = Exact(1, 20);
   o.tol = 1e-4;
-  o.budget_seconds = 20.0;
+  o.max_boxes = 20000;
+  o.budget_seconds = kNoClock;
   return o;
 }
 
@@ -82,9 +90,7 @@ TEST(CertifyTest, InvalidOptionsThrow) {
 
 TEST(CertifyTest, FindSOnE1FindsACertifiedRadius) {
   auto p = test::MakeScalarLinear(0.0, "e1");
-  CertifyOptions o = Seed("obc");
-  o.budget_seconds = 3.0;
-  const FindSResult r = FindS(*p, o, 30.0, 6);
+  const FindSResult r = FindS(*p, Seed("obc"), kNoClock, 6);
   ASSERT_TRUE(r.S_max.has_value()) << r.reason;
   EXPECT_GE(*r.S_max, 1.0);
   ASSERT_TRUE(r.at_S_max.has_value());
@@ -96,9 +102,7 @@ TEST(CertifyTest, FindSOnE1FindsACertifiedRadius) {
 // are REFUTED (re-checked counterexample), trials below CERTIFIED.
 TEST(CertifyTest, FindSOnE2BracketsTheDecayBoundary) {
   auto p = test::MakeScalarLinear(0.5, "e2");
-  CertifyOptions o = Seed("obc");
-  o.budget_seconds = 3.0;
-  const FindSResult r = FindS(*p, o, 60.0, 12);
+  const FindSResult r = FindS(*p, Seed("obc"), kNoClock, 12);
   ASSERT_TRUE(r.S_max.has_value()) << r.reason;
   EXPECT_GT(*r.S_max, 1.85);
   EXPECT_LE(*r.S_max, 1.9);
@@ -116,6 +120,68 @@ TEST(CertifyTest, FindSOnE2BracketsTheDecayBoundary) {
     }
   }
   EXPECT_TRUE(refuted_above);
+}
+
+// The deterministic budget (issue 11 item 8): under max_boxes without a clock, two runs and a
+// serial run give the same quantities bit for bit, each says which budget stopped it, and the
+// result says it is reproducible.
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void ExpectSameQuantity(const Quantity& a, const Quantity& b) {
+  EXPECT_TRUE(SameBits(a.enclosure.lower(), b.enclosure.lower())) << a.name << " " << a.enclosure.lower() << " vs " << b.enclosure.lower();
+  EXPECT_TRUE(SameBits(a.enclosure.upper(), b.enclosure.upper())) << a.name << " " << a.enclosure.upper() << " vs " << b.enclosure.upper();
+  EXPECT_EQ(a.boxes, b.boxes) << a.name;
+  EXPECT_EQ(a.stop, b.stop) << a.name;
+  EXPECT_EQ(a.stopped_by, b.stopped_by) << a.name;
+}
+
+TEST(CertifyTest, BoxBudgetGivesTheSameResultOnEveryRunAndWithOneOrManyThreads) {
+  auto p = test::MakeE4();
+  CertifyOptions o = Seed("obc");
+  o.tol = 1e-9;  // far below what 300 boxes reach: the box budget stops the searches
+  o.max_boxes = 300;
+  const CertifyResult first = Certify(*p, o);
+  const CertifyResult second = Certify(*p, o);
+  o.parallel = false;
+  const CertifyResult serial = Certify(*p, o);
+  EXPECT_TRUE(first.reproducible());
+  bool some_box_stop = false;
+  for (const CertifyResult* other : {&second, &serial}) {
+    const std::vector<const Quantity*> a = first.quantities.All(), b = other->quantities.All();
+    for (size_t k = 0; k < a.size(); ++k) ExpectSameQuantity(*a[k], *b[k]);
+    ASSERT_EQ(first.euler_decay.has_value(), other->euler_decay.has_value());
+    if (first.euler_decay) ExpectSameQuantity(*first.euler_decay, *other->euler_decay);
+    EXPECT_EQ(first.certificate.verdict, other->certificate.verdict);
+    EXPECT_TRUE(SameBits(first.delta.lower(), other->delta.lower()));
+  }
+  for (const Quantity* q : first.quantities.All()) {
+    EXPECT_NE(q->stopped_by, BudgetStop::kSeconds) << q->name;
+    some_box_stop |= q->stopped_by == BudgetStop::kBoxes;
+    if (q->stop == "box-limit") EXPECT_EQ(q->stopped_by, BudgetStop::kBoxes) << q->name;
+  }
+  EXPECT_TRUE(some_box_stop);
+  EXPECT_EQ(first.quantities.shat.stopped_by, BudgetStop::kConverged);
+  EXPECT_TRUE(first.quantities.clock_stopped.empty());
+}
+
+TEST(CertifyTest, AClockThatEndsTheSearchesIsReportedAsNotReproducible) {
+  auto p = test::MakeE4();
+  CertifyOptions o = Seed("obc");
+  o.max_boxes.reset();
+  o.budget_seconds = 1e-6;  // the sampling passes cannot finish their counts in 0.2 us
+  const CertifyResult r = Certify(*p, o);
+  EXPECT_FALSE(r.reproducible());
+  EXPECT_FALSE(r.quantities.clock_stopped.empty());
+  EXPECT_NE(r.certificate.verdict, Verdict::kRefuted);
+}
+
+TEST(CertifyTest, AnInfiniteClockNeedsABoxBudget) {
+  auto p = test::MakeE4();
+  CertifyOptions o = Seed("obc");
+  o.max_boxes.reset();
+  EXPECT_THROW(Certify(*p, o), std::invalid_argument);
+  o.max_boxes = 0;
+  EXPECT_THROW(Certify(*p, o), std::invalid_argument);
 }
 
 }  // namespace
