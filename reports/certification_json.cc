@@ -1,5 +1,6 @@
 #include "reports/certification_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "bounds/table1.h"
@@ -29,6 +30,7 @@ json QuantityJson(const bounds::Quantity& q) {
   j["boxes"] = q.boxes;
   j["seconds"] = q.seconds;
   j["stop"] = q.stop;
+  j["stopped_by"] = bounds::ToString(q.stopped_by);
   j["note"] = q.note;
   j["ok"] = q.ok();
   return j;
@@ -80,6 +82,20 @@ json ErrataJson(const bounds::CertifyResult& r) {
 
 }  // namespace
 
+json BudgetJson(const bounds::CertifyResult& r) {
+  json clock = json::array();
+  for (const bounds::Quantity* x : r.quantities.All())
+    if (x->stopped_by == bounds::BudgetStop::kSeconds) clock.push_back(x->name);
+  if (r.euler_decay && r.euler_decay->stopped_by == bounds::BudgetStop::kSeconds) clock.push_back("A2");
+  for (const std::string& pass : r.quantities.clock_stopped) clock.push_back(pass);
+  const bool boxes = r.max_boxes.has_value(), seconds = std::isfinite(r.budget_seconds);
+  return {{"mode", boxes && seconds ? "boxes and seconds" : boxes ? "boxes" : "seconds"},
+          {"max_boxes_per_search", boxes ? json(*r.max_boxes) : json(bounds::QuantityOptions{}.max_boxes)},
+          {"seconds", Number(r.budget_seconds)},
+          {"stopped_by_seconds", clock},
+          {"reproducible", r.reproducible()}};
+}
+
 json IntervalJson(const bounds::Interval& x) {
   return {{"lo", Number(x.lower())}, {"hi", Number(x.upper())}};
 }
@@ -95,6 +111,7 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
   for (const bounds::Quantity* x : r.quantities.All()) q[x->name] = QuantityJson(*x);
   if (r.euler_decay) q["A2"] = QuantityJson(*r.euler_decay);
   j["quantities"] = q;
+  j["budget"] = BudgetJson(r);
   if (r.counterexample) {
     const bounds::DecayViolation& v = *r.counterexample;
     j["counterexample"] = {{"x", VecJson(v.x)},
@@ -159,11 +176,14 @@ json FindSJson(const bounds::FindSResult& fs, const Provenance& pv) {
   json trials = json::array();
   for (const bounds::FindSTrial& t : fs.trials)
     trials.push_back({{"S", t.S}, {"verdict", bounds::ToString(t.verdict)}, {"reason", t.reason},
-                      {"seconds", t.seconds}, {"wbar_lower", Number(t.wbar_lower)}});
+                      {"seconds", t.seconds}, {"wbar_lower", Number(t.wbar_lower)},
+                      {"reproducible", t.reproducible}});
   j["find_S"] = {{"S_max", fs.S_max ? json(*fs.S_max) : json(nullptr)},
                  {"trials", trials},
                  {"reason", fs.reason},
                  {"seconds", fs.seconds},
+                 {"reproducible", std::all_of(fs.trials.begin(), fs.trials.end(),
+                                              [](const bounds::FindSTrial& t) { return t.reproducible; })},
                  {"quantities_at", fs.at_S_max ? "S_max" : "best attempt (smallest S tried, not certified)"}};
   if (!fs.S_max) {
     j["verdict"] = base ? j["verdict"] : json("INCONCLUSIVE");

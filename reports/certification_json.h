@@ -5,7 +5,8 @@
 /// are lossless doubles; an infinite or NaN end is written as null. Keys (schema_version 1):
 ///   command ("certify"), schema_version, verdict, reason, method,
 ///   quantities.<Lhat|Sstar|Lhatstar|LipL|Lipf|Mtilde|shat|lhat|sstar|wbar|A2>
-///       .{lo, hi, witness, rigorous_side, rigorous, boxes, seconds, stop, note},
+///       .{lo, hi, witness, rigorous_side, rigorous, boxes, seconds, stop, stopped_by, note},
+///   budget.{mode, max_boxes_per_search, seconds, stopped_by_seconds, reproducible},
 ///   counterexample.{x, norm, min_dini, L} (REFUTED only),
 ///   bounds.<obc|dia|infc>.{paper, provable}.<key>.{lo, hi}, bounds.<method>.rows, .status,
 ///   certified.{ebar, qbar, delta} (CERTIFIED only), findings, errata, problem, parameters,
@@ -22,6 +23,11 @@ namespace fbv::reports {
 
 /// {lo, hi} of an interval (null ends when not finite).
 nlohmann::json IntervalJson(const bounds::Interval& x);
+
+/// `budget` of the document: the mode ("boxes", "seconds" or "boxes and seconds"), the box budget
+/// of each search, the wall-clock budget (null: none), the searches and sampling passes the clock
+/// ended, and whether the numbers are reproducible (none was).
+nlohmann::json BudgetJson(const bounds::CertifyResult& result);
 
 /// The document for one certification. The provenance gets the result's phase times (after
 /// those in `provenance.phases`), its tolerances and seeds, and wall_seconds = result.seconds when

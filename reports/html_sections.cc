@@ -284,7 +284,7 @@ const std::set<std::string>& RenderedTopLevelKeys() {
       "quantities", "bounds", "errata", "decay_samples", "counterexample", "checks", "M", "D",
       "seconds_per_run", "runs", "curves", "cells", "table2", "claims", "provenance", "certified",
       "findings", "problems", "find_S", "constants", "summary", "decay_samples_note", "wall_seconds",
-      "threads", "integrator"};
+      "threads", "integrator", "budget"};
   return keys;
 }
 
@@ -470,6 +470,29 @@ std::string HtmlVerdictSection(const json& doc) {
   return "<section id=\"verdict\">\n" + body + "</section>\n";
 }
 
+std::string BudgetSentence(const json& doc) {
+  const json* b = Find(doc, "budget");
+  if (!b || !b->is_object()) return "";
+  std::string text = "Budget: ";
+  if (const json* boxes = Find(*b, "max_boxes_per_search")) text += FormatScalar(*boxes) + " boxes per search, ";
+  const auto seconds = FindNumber(*b, "seconds");
+  text += seconds ? FormatApprox(*seconds, 3) + " s of wall clock" : std::string("no wall clock");
+  if (auto mode = FindString(*b, "mode")) text += " (" + *mode + ")";
+  const json* clock = Find(*b, "stopped_by_seconds");
+  std::string names;
+  if (clock && clock->is_array())
+    for (const json& n : *clock) names += (names.empty() ? "" : ", ") + FormatScalar(n);
+  const json* reproducible = Find(*b, "reproducible");
+  if (!names.empty()) {
+    text += ". The clock stopped: " + names + "; these numbers depend on the machine (use --max-boxes).";
+  } else if (reproducible && reproducible->is_boolean() && reproducible->get<bool>()) {
+    text += ". No search was stopped by the clock: the same options give the same numbers on every machine.";
+  } else {
+    text += ".";
+  }
+  return text;
+}
+
 std::string HtmlQuantitiesSection(const json& doc) {
   const json* q = Find(doc, "quantities");
   const json* findings = Find(doc, "findings");
@@ -499,6 +522,8 @@ std::string HtmlQuantitiesSection(const json& doc) {
             "<table class=\"data quantities\"><thead><tr><th>quantity</th><th>definition</th>"
             "<th>enclosure</th><th>certified</th><th>rigorous side</th><th>witness</th>";
     if (any_search) body += "<th>search</th>";
+    if (const std::string budget = BudgetSentence(doc); !budget.empty())
+      body = "<p class=\"budget\">" + EscapeHtml(budget) + "</p>\n" + body;
     body += "</tr></thead><tbody>\n";
     for (const auto& k : keys) {
       const json& e = (*q)[k];
@@ -535,6 +560,8 @@ std::string HtmlQuantitiesSection(const json& doc) {
           if (const json* boxes = Find(e, "boxes")) search += EscapeHtml(FormatScalar(*boxes)) + " boxes";
           if (auto sec = FindNumber(e, "seconds")) search += (search.empty() ? "" : ", ") + EscapeHtml(FormatApprox(*sec, 3)) + " s";
           if (auto stop = FindString(e, "stop"); stop && !stop->empty()) search += (search.empty() ? "" : ", ") + EscapeHtml(*stop);
+          if (auto by = FindString(e, "stopped_by"); by && !by->empty())
+            search += (search.empty() ? "" : ", ") + std::string("stopped by ") + EscapeHtml(*by);
           if (auto note = FindString(e, "note"); note && !note->empty()) search += "<div class=\"note\">" + EscapeHtml(*note) + "</div>";
         }
         body += "<td>" + (search.empty() ? std::string("—") : search) + "</td>";

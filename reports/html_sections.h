@@ -23,6 +23,9 @@ std::string HtmlProblemSection(const nlohmann::json& doc);
 std::string HtmlVerdictSection(const nlohmann::json& doc);
 /// The certified quantities: enclosure, certified statement, rigorous side, witness.
 std::string HtmlQuantitiesSection(const nlohmann::json& doc);
+/// One sentence on the budget of a main-job document ("budget"): which budget was set, the
+/// searches the clock stopped and whether the numbers are reproducible; "" without "budget".
+std::string BudgetSentence(const nlohmann::json& doc);
 /// Table 1 as printed in the seed and as provable, with the errata.
 std::string HtmlTable1Section(const nlohmann::json& doc);
 /// The radii picture (S, S*, s, ŝ, s*, annulus).

@@ -152,9 +152,10 @@ std::string RenderMarkdown(const json& result) {
   }
 
   if (const json* q = Find(doc, "quantities"); q && q->is_object() && !q->empty()) {
+    const std::string budget = BudgetSentence(doc);
     out += "## Certified quantities\n\nEnclosures rounded outward; the certified column is what "
-           "the rigorous side proves.\n\n" +
-           Header({"quantity", "enclosure", "certified", "rigorous side", "witness"});
+           "the rigorous side proves." + (budget.empty() ? "" : " " + Md(budget)) + "\n\n" +
+           Header({"quantity", "enclosure", "certified", "rigorous side", "witness", "stopped by"});
     std::vector<std::string> keys;
     for (const char* k : {"Lhat", "Sstar", "Lhatstar", "LipL", "Lipf", "Mtilde", "shat", "lhat", "sstar", "wbar"}) {
       if (q->contains(k)) keys.push_back(k);
@@ -175,8 +176,9 @@ std::string RenderMarkdown(const json& result) {
       const std::string enclosure = (lo || hi) ? FormatEnclosure(lo, hi)
                                                : (AsNumber(e) ? FormatApprox(*AsNumber(e)) : "");
       const json* witness = e.is_object() && e.contains("witness") ? &e["witness"] : nullptr;
+      const std::string stopped_by = e.is_object() ? FindString(e, "stopped_by").value_or("") : "";
       out += Row({Md(TextSymbol(k)), Md(enclosure), Md(certified), Md(side),
-                  witness ? Md(FormatScalar(*witness)) : ""});
+                  witness ? Md(FormatScalar(*witness)) : "", Md(stopped_by)});
     }
     out += "\n";
   }

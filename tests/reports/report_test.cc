@@ -240,6 +240,25 @@ TEST(ReportTest, NeverCrashesOnMissingOrMistypedKeys) {
   }
 }
 
+// Issue 11 item 8: the report says which budget stopped each search and whether the clock
+// stopped any (then the numbers depend on the machine).
+TEST(ReportTest, SaysWhichBudgetStoppedEachSearch) {
+  json doc = LoadFixture("certify_e1_boxes_real.json");
+  std::string q = SectionText(RenderHtml(doc), "quantities");
+  EXPECT_NE(q.find("stopped by converged"), std::string::npos);
+  EXPECT_NE(q.find("Budget: 100000 boxes per search, no wall clock (boxes). No search was stopped by the clock"),
+            std::string::npos) << q;
+  EXPECT_NE(RenderMarkdown(doc).find("| stopped by |"), std::string::npos);
+  doc["quantities"]["Lhat"]["stopped_by"] = "seconds";
+  doc["budget"]["stopped_by_seconds"] = json::array({"Lhat", "counterexample search"});
+  doc["budget"]["reproducible"] = false;
+  q = SectionText(RenderHtml(doc), "quantities");
+  EXPECT_NE(q.find("stopped by seconds"), std::string::npos);
+  EXPECT_NE(q.find("The clock stopped: Lhat, counterexample search; these numbers depend on the machine"),
+            std::string::npos) << q;
+  EXPECT_NE(RenderMarkdown(doc).find("The clock stopped: Lhat"), std::string::npos);
+}
+
 TEST(ReportTest, RealCertifyOutputRendersItsIntervalBounds) {
   // A document written by the certify command (intervals {lo, hi} for inputs and Table 1).
   const std::string html = RenderHtml(LoadFixture("certify_e1_real.json"));

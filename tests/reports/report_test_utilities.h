@@ -34,7 +34,9 @@ inline const std::vector<std::string>& FixtureNames() {
       // Written by the commands themselves: `bounds-check --method obc --problem e1 --json`,
       // `verify --problem e2 --samples 300`, `simulate --problem endi --delta 0.5 --ebar 0.1
       // --qbar 0.01 --runs 8 --T 10`.
-      "certify_e1_real.json", "verify_e2_real.json", "simulate_endi_real.json"};
+      "certify_e1_real.json", "verify_e2_real.json", "simulate_endi_real.json",
+      // `bounds-check --method obc --problem e1 --max-boxes 100000 --json` (the deterministic budget).
+      "certify_e1_boxes_real.json"};
   return names;
 }
 

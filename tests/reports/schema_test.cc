@@ -144,6 +144,12 @@ TEST(ResultSchemaTest, RejectsDocumentsMissingRequiredKeys) {
   doc["summary"]["outcome"] = "fine";
   EXPECT_EQ(Errors(doc).size(), 1u);
 
+  doc = test::LoadFixture("certify_e1_boxes_real.json");
+  doc["quantities"]["Lhat"]["stopped_by"] = "patience";
+  doc["budget"].erase("reproducible");
+  EXPECT_EQ(Join(Errors(doc)), "/budget: missing required key \"reproducible\"\n"
+                               "/quantities/Lhat/stopped_by: \"patience\" not in [\"not run\",\"converged\",\"boxes\",\"seconds\"]\n");
+
   EXPECT_EQ(Errors(json{{"command", "plot"}, {"schema_version", 1}}).size(), 1u);
   EXPECT_EQ(Errors(json{{"command", "certify"}, {"schema_version", 1}, {"verdict", "MAYBE"},
                         {"reason", ""}, {"problem", {{"name", "x"}}}, {"quantities", json::object()}})
