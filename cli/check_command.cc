@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -28,6 +29,9 @@ struct CheckOptions {
   double tol = 1e-3;
   double budget_seconds = 8.0;
   double find_S_budget_seconds = 240.0;
+  long max_boxes = 0;
+  /// Which of the budget options were given (--max-boxes alone switches the clock off).
+  bool max_boxes_given = false, budget_seconds_given = false, find_S_budget_given = false;
   std::string json_path, report_path;
   bool quiet = false;
   bool find_S = false;
@@ -62,11 +66,17 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   const auto line = [&](const bounds::Quantity& q) {
     std::string side = bounds::ToString(q.side);
     out << "  " << q.name << std::string(q.name.size() < 9 ? 9 - q.name.size() : 1, ' ') << I6(q.enclosure)
-        << "  " << side << (q.ok() ? "" : "  NOT FINITE") << "  [" << q.stop << ", " << q.boxes << " boxes, "
-        << FormatUp(q.seconds, 3) << " s]\n";
+        << "  " << side << (q.ok() ? "" : "  NOT FINITE") << "  [" << q.stop
+        << (q.stopped_by == bounds::BudgetStop::kNotRun ? "" : ", stopped by " + bounds::ToString(q.stopped_by))
+        << ", " << q.boxes << " boxes, " << FormatUp(q.seconds, 3) << " s]\n";
   };
   for (const bounds::Quantity* q : r.quantities.All()) line(*q);
   if (r.euler_decay) line(*r.euler_decay);
+  out << "  budget: " << (r.max_boxes ? std::to_string(*r.max_boxes) : "default") << " boxes per search, "
+      << (std::isfinite(r.budget_seconds) ? FormatUp(r.budget_seconds, 3) + " s" : std::string("no clock")) << "; "
+      << (r.reproducible() ? "no search was stopped by the clock (reproducible)"
+                           : "the clock stopped some searches (not reproducible; use --max-boxes)")
+      << "\n";
   for (const bounds::MethodTable& t : r.tables) {
     if (t.method != r.method) continue;
     out << "\nTable 1, " << t.method << " (paper as printed | provable; limits printed on the safe side)\n";
@@ -139,6 +149,13 @@ int RunCheck(const CheckOptions& o) {
   if (auto m = ParseDecimal("margin", o.margin)) co.margin = m->upper();
   co.tol = o.tol;
   co.budget_seconds = o.budget_seconds;
+  double find_S_budget_seconds = o.find_S_budget_seconds;
+  if (o.max_boxes_given) {
+    // The deterministic budget: boxes first, seconds only when asked for as well.
+    co.max_boxes = o.max_boxes;
+    if (!o.budget_seconds_given) co.budget_seconds = std::numeric_limits<double>::infinity();
+    if (!o.find_S_budget_given) find_S_budget_seconds = std::numeric_limits<double>::infinity();
+  }
   co.parallel = !o.serial;
   if (auto msg = co.Validate()) throw bounds::UsageError(*msg);
   const bounds::ProblemDefaults def = p->defaults();
@@ -147,9 +164,9 @@ int RunCheck(const CheckOptions& o) {
   if (!(s_eff < S_eff)) throw bounds::UsageError("s must be smaller than S");
   reports::Provenance pv;
   pv.command_line = FullCommandLine().empty() ? o.command_line : FullCommandLine();
-  pv.budget_seconds = o.budget_seconds;
+  if (std::isfinite(co.budget_seconds)) pv.budget_seconds = co.budget_seconds;
   pv.tolerances["rel_tol"] = o.tol;
-  pv.budgets["max_boxes_per_search"] = bounds::QuantityOptions{}.max_boxes;
+  pv.budgets["max_boxes_per_search"] = co.max_boxes ? *co.max_boxes : bounds::QuantityOptions{}.max_boxes;
   pv.budgets["threads"] = o.serial ? 1 : std::max(1u, std::thread::hardware_concurrency());
   // Progress on stderr: only on a terminal and without --quiet (bounds/progress.h).
   bounds::Progress progress({.quiet = o.quiet});
@@ -157,8 +174,8 @@ int RunCheck(const CheckOptions& o) {
   nlohmann::json doc;
   bounds::Verdict verdict;
   if (o.find_S) {
-    pv.find_S_budget_seconds = o.find_S_budget_seconds;
-    const bounds::FindSResult fs = bounds::FindS(*p, co, o.find_S_budget_seconds);
+    if (std::isfinite(find_S_budget_seconds)) pv.find_S_budget_seconds = find_S_budget_seconds;
+    const bounds::FindSResult fs = bounds::FindS(*p, co, find_S_budget_seconds);
     progress.Finish();
     pv.phases.emplace_back("find-S", fs.seconds);
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -210,6 +227,10 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   root.add_option("--tol", o->tol, "relative tolerance of every search (default 1e-3)");
   root.add_option("--budget-seconds", o->budget_seconds, "wall-clock budget of one certification (default 8)");
   root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)");
+  root.add_option("--max-boxes", o->max_boxes,
+                  "deterministic budget: boxes of each branch and bound; without --budget-seconds "
+                  "(--find-S-budget-seconds) the clock is off and results are identical on every machine "
+                  "and with --serial (default: none, 4e6 boxes under the time budget)");
   root.add_option("--json", o->json_path, "write the result document (JSON) to FILE");
   root.add_option("--report", o->report_path, "write an HTML report (and a Markdown summary) to FILE.html");
   root.add_flag("--quiet,-q", o->quiet, "print only the verdict, no progress on stderr");
@@ -225,6 +246,9 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
         for (const std::string& v : opt->results()) cl += " " + v;
     }
     o->command_line = cl;
+    o->max_boxes_given = root.get_option("--max-boxes")->count() > 0;
+    o->budget_seconds_given = root.get_option("--budget-seconds")->count() > 0;
+    o->find_S_budget_given = root.get_option("--find-S-budget-seconds")->count() > 0;
     return RunCheck(*o);
   });
 });
