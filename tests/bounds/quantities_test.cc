@@ -36,7 +36,7 @@ namespace {
                                        << q.enclosure.upper() << "] misses " << exact;
 }
 
-QuantityOptions SeedExampleOptions(double tol = 1e-8) { return test::SeedExampleOptions(tol, 60.0); }
+QuantityOptions SeedExampleOptions(double tol = 1e-8) { return test::SeedExampleBoxOptions(tol); }
 
 struct Expected {
   double Lhat, Sstar, Lhatstar, LipL, Lipf, lhat, sstar, wbar, Mtilde;
@@ -46,8 +46,8 @@ struct Expected {
 void CheckAll(const Problem& p, const Expected& e, double tol = 1e-8) {
   const Quantities q = ComputeQuantities(p, SeedExampleOptions(tol));
   for (const Quantity* x : q.All())
-    std::printf("%-9s [%.17g, %.17g] %ld boxes %.3f s %s\n", x->name.c_str(), x->enclosure.lower(),
-                x->enclosure.upper(), x->boxes, x->seconds, x->stop.c_str());
+    std::printf("%-9s [%.17g, %.17g] %ld boxes %.3f s %s, stopped by %s\n", x->name.c_str(), x->enclosure.lower(),
+                x->enclosure.upper(), x->boxes, x->seconds, x->stop.c_str(), ToString(x->stopped_by).c_str());
   EXPECT_TRUE(Tight(q.Lhat, e.Lhat));
   EXPECT_TRUE(Contains(q.Lhat, e.Lhat));
   EXPECT_TRUE(Contains(q.Mtilde, e.Mtilde) || q.Mtilde.enclosure.lower() > e.Mtilde);
@@ -86,8 +86,8 @@ TEST(QuantitiesTest, E4MatchesTheorySection8) {
 
 TEST(QuantitiesTest, PlantedViolationIsFoundAndRechecked) {
   auto p = test::MakePlantedViolation();
-  QuantityOptions o = SeedExampleOptions();
-  o.tol = 1e-4;
+  // Searches that cannot converge here (the sublevel set is the whole line): 20000 boxes each.
+  const QuantityOptions o = test::SeedExampleBoxOptions(1e-4, 20000);
   const Quantities q = ComputeQuantities(*p, o);
   ASSERT_TRUE(q.violation.has_value());
   EXPECT_GT(q.violation->min_dini.lower(), 0.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <Eigen/SVD>
@@ -16,7 +17,11 @@
 namespace fbv::bounds {
 namespace {
 
-QuantityOptions SeedExampleOptions(double tol) { return test::SeedExampleOptions(tol, 60.0); }
+QuantityOptions SeedExampleOptions(double tol) { return test::SeedExampleBoxOptions(tol); }
+
+/// The deterministic budget of the ENDI tests below: boxes per search, no clock (issue 11 item 8).
+constexpr long kEndiBoxes = 1500;
+constexpr double kNoClock = std::numeric_limits<double>::infinity();
 using test::SafeAndTight;
 
 TEST(CheckQuantitiesTest, BuiltinE1ToE3MatchTheorySection8) {
@@ -155,7 +160,8 @@ TEST(CheckQuantitiesTest, EndiRefutedBelowThePapersSWithACounterexampleBeyondS) 
   CertifyOptions o;
   o.method = "obc";
   o.S = Interval(0.42);
-  o.budget_seconds = 8.0;
+  o.max_boxes = kEndiBoxes;
+  o.budget_seconds = kNoClock;
   const CertifyResult r = Certify(*p, o);
   ASSERT_EQ(r.certificate.verdict, Verdict::kRefuted) << r.certificate.reason;
   ASSERT_TRUE(r.counterexample.has_value());
@@ -176,7 +182,8 @@ TEST(CheckQuantitiesTest, EndiFindSRefutesEveryRadius) {
   auto p = clf::MakeProblem("endi");
   CertifyOptions o;
   o.method = "obc";
-  const FindSResult r = FindS(*p, o, 240.0, 30);
+  o.max_boxes = kEndiBoxes;
+  const FindSResult r = FindS(*p, o, kNoClock, 30);
   EXPECT_FALSE(r.S_max.has_value());
   ASSERT_GE(r.trials.size(), 5u);
   for (const FindSTrial& t : r.trials) EXPECT_EQ(t.verdict, Verdict::kRefuted) << t.S;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "bounds/quantities.h"
 
@@ -21,6 +22,14 @@ inline QuantityOptions SeedExampleOptions(double tol, double budget_seconds) {
   o.margin = 0.0;
   o.tol = tol;
   o.budget_seconds = budget_seconds;
+  return o;
+}
+
+/// The same under the deterministic budget: `max_boxes` per search and no clock, so that the
+/// numbers the tests compare are the same on every machine and under any load.
+inline QuantityOptions SeedExampleBoxOptions(double tol, long max_boxes = QuantityOptions{}.max_boxes) {
+  QuantityOptions o = SeedExampleOptions(tol, std::numeric_limits<double>::infinity());
+  o.max_boxes = max_boxes;
   return o;
 }
 
