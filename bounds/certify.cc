@@ -207,6 +207,23 @@ const MethodTable& CertifyResult::table() const {
   throw std::logic_error("CertifyResult: no table for method " + method);
 }
 
+QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& o) {
+  const ProblemDefaults def = p.defaults();
+  QuantityOptions qo;
+  qo.S = o.S ? *o.S : Interval(def.S);
+  qo.s = o.s ? *o.s : Interval(def.s);
+  if (!(qo.s.upper() < qo.S.lower())) throw std::invalid_argument("s must be smaller than S");
+  qo.ehat = o.ehat ? *o.ehat : qo.s / Interval(8.0);
+  qo.qhat = o.qhat ? *o.qhat : qo.s / Interval(8.0);
+  qo.margin = o.margin;
+  qo.tol = o.tol;
+  qo.parallel = o.parallel;
+  qo.progress = o.progress;
+  qo.stop_at_counterexample = o.stop_at_counterexample;
+  qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
+  return qo;
+}
+
 CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   if (auto msg = o.Validate()) throw std::invalid_argument(*msg);
   const double t_start = Now();
@@ -218,25 +235,13 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   r.n = p.n();
   r.m = p.m();
   r.U = p.input_box();
-  r.S = o.S ? *o.S : Interval(def.S);
-  r.s = o.s ? *o.s : Interval(def.s);
-  if (!(r.s.upper() < r.S.lower())) throw std::invalid_argument("s must be smaller than S");
-  r.ehat = o.ehat ? *o.ehat : r.s / Interval(8.0);
-  r.qhat = o.qhat ? *o.qhat : r.s / Interval(8.0);
+  const QuantityOptions qo = MainJobQuantityOptions(p, o);
+  r.S = qo.S;
+  r.s = qo.s;
+  r.ehat = qo.ehat;
+  r.qhat = qo.qhat;
   r.r = o.r ? *o.r : Interval(def.r);
   r.alpha = o.alpha ? *o.alpha : Interval(def.alpha);
-
-  QuantityOptions qo;
-  qo.S = r.S;
-  qo.s = r.s;
-  qo.ehat = r.ehat;
-  qo.qhat = r.qhat;
-  qo.margin = o.margin;
-  qo.tol = o.tol;
-  qo.parallel = o.parallel;
-  qo.progress = o.progress;
-  qo.stop_at_counterexample = o.stop_at_counterexample;
-  qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
   r.quantities = ComputeQuantities(p, qo);
   r.phase_seconds = r.quantities.phase_seconds;
   r.counterexample = r.quantities.violation;

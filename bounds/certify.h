@@ -64,6 +64,12 @@ struct CertifyResult {
   const MethodTable& table() const;
 };
 
+/// The options of the main job's quantity searches (radii and a-priori bounds with their defaults,
+/// margin of the constants ball, tolerance, budget share). Certify uses them; `verify` uses them
+/// too, so that its certified constants live on the same balls B_S, B_Sstar, B_Rc. Throws
+/// std::invalid_argument when s >= S.
+QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& options);
+
 /// Runs the main job. Throws std::invalid_argument for invalid options.
 CertifyResult Certify(const Problem& p, const CertifyOptions& options);
 

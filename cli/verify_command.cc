@@ -1,14 +1,16 @@
 // `bounds-check verify --method M --problem P --samples N [--json FILE] [--report FILE.html]`:
 // the decay inequalities of docs/theory.md section 4 on sampled states, as printed in the seed
 // ("paper") and as provable. Sampling certifies nothing, but a violated provable row whose
-// hypotheses hold contradicts a lemma: exit 1 then, 0 otherwise (64/65 for bad input). The last
-// line on stdout is a one-line summary.
+// hypotheses hold contradicts a lemma: exit 1 then; 2 when no provable row could be checked;
+// 0 otherwise (64/65 for bad input). The last line on stdout is a one-line summary.
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
 
+#include "bounds/certify.h"
 #include "bounds/errors.h"
 #include "bounds/progress.h"
 #include "bounds/quantities.h"
@@ -27,6 +29,7 @@ struct VerifyCliOptions {
   std::string problem = "endi";
   int samples = 1000;
   double delta = 0, r = 0, alpha = 0, ebar = 0, qbar = 0, S = 0, s = 0, chi = -1;
+  double margin = -1;  ///< < 0: the main job's default ehat + qhat
   std::uint64_t seed = 1;
   std::string solver = "structured";
   std::string constants = "auto";
@@ -35,57 +38,25 @@ struct VerifyCliOptions {
   bool quiet = false;
 };
 
-/// Constants from the certified branch and bound (bounds/quantities.h); nullopt if any is not ok.
-std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& p, double S, double s,
-                                                         double rho_m, double ebar, double budget,
-                                                         bounds::Progress* progress) {
-  bounds::QuantityOptions qo;
-  qo.S = bounds::Interval(S);
-  qo.s = bounds::Interval(s);
-  qo.ehat = bounds::Interval(s / 8);
-  qo.qhat = bounds::Interval(s / 8);
-  qo.margin = rho_m;
-  qo.budget_seconds = budget;
-  qo.progress = progress;
-  const bounds::Quantities q = bounds::ComputeQuantities(p, qo);
-  for (const bounds::Quantity* x : q.All())
-    if (!x->ok()) return std::nullopt;
-  verify::LemmaConstants c;
-  c.S = S, c.s = s, c.ehat = s / 8, c.qhat = s / 8;
-  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Sstar.rigorous(), c.Lhatstar = q.Lhatstar.rigorous();
-  c.LipL = q.LipL.rigorous(), c.Lipf = q.Lipf.rigorous(), c.Mtilde = q.Mtilde.rigorous();
-  c.shat = q.shat.rigorous(), c.lhat = q.lhat.rigorous(), c.sstar = q.sstar.rigorous();
-  c.wbar = q.wbar.rigorous(), c.Rc = q.Rc;
-  // Not among the certified quantities: sup of L over B_{Sstar + ebar}, sampled.
-  c.Lhatstar_e = verify::EstimateConstants(p, S, s, s / 8, s / 8, rho_m, ebar, 2000, 7).Lhatstar_e;
-  c.Lhatstar_e = std::max(c.Lhatstar_e, c.Lhatstar);
-  c.certified = true;
-  c.source = "bounds::ComputeQuantities (certified enclosures, rigorous sides; Lhatstar_e sampled)";
-  return c;
-}
-
-/// "verify obc on endi: no violation in the 7 provable rows with hypotheses met (...)".
+/// "verify obc on endi: NOTHING CHECKED: ..." / "NO VIOLATION in the 6 checked provable rows ..." /
+/// "VIOLATED: ...", from the report's tally (the same counts as the document's summary).
 std::string SummaryLine(const std::string& method, const std::string& problem,
                         const verify::LemmaCheckReport& report, int exit_code) {
-  int provable_met = 0, provable_met_violated = 0, provable_unmet_violated = 0, paper_violated = 0;
-  for (const verify::CheckResult& c : report.checks) {
-    if (c.version == "paper") {
-      paper_violated += c.violations > 0;
-    } else if (c.hypotheses_met) {
-      ++provable_met;
-      provable_met_violated += c.violations > 0;
-    } else {
-      provable_unmet_violated += c.violations > 0;
-    }
-  }
+  const verify::LemmaCheckTally t = verify::Tally(report);
   std::string line = "verify " + method + " on " + problem + ": ";
-  line += exit_code == 0 ? "NO VIOLATION in the " + std::to_string(provable_met) +
-                               " provable rows with hypotheses met"
-                         : "VIOLATED: " + std::to_string(provable_met_violated) + " of the " +
-                               std::to_string(provable_met) +
-                               " provable rows with hypotheses met have violations";
-  line += " (paper rows violated: " + std::to_string(paper_violated) +
-          ", provable rows with unmet hypotheses violated: " + std::to_string(provable_unmet_violated) +
+  if (exit_code == 1) {
+    line += "VIOLATED: " + std::to_string(t.provable_violated) + " of the " +
+            std::to_string(t.provable_held + t.provable_violated) + " checked provable rows have violations";
+  } else if (exit_code == 2) {
+    line += "NOTHING CHECKED: none of the " + std::to_string(t.provable) +
+            " provable rows has its hypotheses met and an evaluated state (first: " +
+            t.first_provable_not_checked + ")";
+  } else {
+    line += "NO VIOLATION in the " + std::to_string(t.provable_held) + " checked provable rows";
+  }
+  line += " (provable rows not checked: " + std::to_string(t.provable_not_checked) +
+          "; paper rows violated: " + std::to_string(t.paper_with_violations) +
+          ", provable rows with unmet hypotheses violated: " + std::to_string(t.provable_not_checked_with_violations) +
           "; sampled, not certified); exit " + std::to_string(exit_code);
   return line;
 }
@@ -108,45 +79,57 @@ int RunVerify(const VerifyCliOptions& o) {
   if (o.samples < 3) throw bounds::UsageError("--samples must be at least 3");
   if (o.ebar < 0 || o.qbar < 0) throw bounds::UsageError("--ebar and --qbar must be >= 0");
   lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
-  const double S = o.S > 0 ? o.S : d.S, s = o.s > 0 ? o.s : d.s;
 
-  // The constants: the enlarged ball needs Mtilde and LipL, so iterate the margin twice.
+  // The constants. Certified and sampled ones live on the main job's balls (the same
+  // bounds::MainJobQuantityOptions); the closed forms of docs/theory.md 8 on the smallest ball of
+  // the fixed point. Whether a ball is large enough is a hypothesis of the rows.
   const auto t_constants = std::chrono::steady_clock::now();
   bounds::Progress progress({.quiet = o.quiet});
-  std::optional<verify::LemmaConstants> k;
-  const auto margin = [&](const verify::LemmaConstants& c) {
-    return verify::EnlargementMargin(lo.controller.delta, c.Mtilde, o.ebar, o.qbar, lo.controller.r,
-                                     lo.controller.alpha, c.LipL);
-  };
-  const bool theory = (o.constants == "auto" || o.constants == "theory");
-  if (theory) {
-    k = verify::TheoryExampleConstants(problem->name(), 1.0);
-    for (int it = 0; k && it < 3; ++it) k = verify::TheoryExampleConstants(problem->name(), k->Sstar + margin(*k));
-    if (!k && o.constants == "theory")
-      throw bounds::UsageError("--constants theory: no docs/theory.md section 8 values for '" + problem->name() + "'");
-  }
-  if (!k && o.constants != "certified" && o.constants != "sampled" && o.constants != "auto")
+  if (o.constants != "auto" && o.constants != "theory" && o.constants != "certified" && o.constants != "sampled")
     throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
-  verify::LemmaConstants est;
-  if (!k) {
-    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, 0.5, o.ebar, 4000, o.seed);
-    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, margin(est), o.ebar, 4000, o.seed);
+  if (!(o.margin < 0 || std::isfinite(o.margin)))
+    throw bounds::UsageError("--margin must be a finite number >= 0");
+  bounds::CertifyOptions main_job;
+  main_job.method = verify::MethodName(lo.method);
+  if (o.S > 0) main_job.S = bounds::Interval(o.S);
+  if (o.s > 0) main_job.s = bounds::Interval(o.s);
+  if (o.margin >= 0) main_job.margin = o.margin;
+  main_job.budget_seconds = o.budget_seconds;
+  main_job.progress = &progress;
+  const bounds::QuantityOptions qo = bounds::MainJobQuantityOptions(*problem, main_job);
+  const double ehat = qo.ehat.lower(), qhat = qo.qhat.lower();
+  const double main_margin = qo.margin ? *qo.margin : (qo.ehat + qo.qhat).upper();
+  // The closed forms are for S = 1, s = 0.4 (docs/theory.md 8): another S or s is not theirs.
+  const bool theory_radii = (o.S <= 0 || o.S == 1.0) && (o.s <= 0 || o.s == 0.4) && o.margin < 0;
+  std::optional<verify::LemmaConstants> k;
+  if ((o.constants == "auto" && theory_radii) || o.constants == "theory") {
+    k = verify::TheoryExampleConstantsAtFixedPoint(problem->name(), lo.method, lo.controller.delta, o.ebar,
+                                                   o.qbar, lo.controller.r, lo.controller.alpha);
+    if (o.constants == "theory" && (!k || !theory_radii))
+      throw bounds::UsageError("--constants theory: no docs/theory.md section 8 values for '" + problem->name() +
+                               "'" + (k ? " with these --S, --s, --margin (they are for S = 1, s = 0.4)" : ""));
   }
+  std::string certified_unavailable;
   if (!k && (o.constants == "certified" || o.constants == "auto")) {
     try {
-      k = CertifiedConstants(*problem, S, s, margin(est), o.ebar, o.budget_seconds, &progress);
+      const bounds::Quantities q = bounds::ComputeQuantities(*problem, qo);
+      k = verify::CertifiedLemmaConstants(*problem, q, qo, o.ebar, 0.1 * o.budget_seconds, &certified_unavailable);
       progress.Finish();
     } catch (const std::exception& e) {
       progress.Finish();
       if (o.constants == "certified") throw;
-      if (!o.quiet) std::cerr << "bounds-check verify: certified constants failed (" << e.what() << ")\n";
+      certified_unavailable = e.what();
     }
     if (!k && o.constants == "certified")
-      throw bounds::UsageError("--constants certified: a quantity could not be enclosed within the budget");
+      throw bounds::UsageError("--constants certified: unavailable: " + certified_unavailable);
     if (!k && !o.quiet)
-      std::cerr << "bounds-check verify: certified constants unavailable; using sampled estimates\n";
+      std::cerr << "bounds-check verify: certified constants unavailable (" << certified_unavailable
+                << "); using sampled estimates\n";
   }
-  if (!k) k = est;
+  if (!k) {
+    k = verify::EstimateConstants(*problem, qo.S.upper(), qo.s.lower(), ehat, qhat, main_margin, o.ebar, 4000, o.seed);
+    k->certified_unavailable = certified_unavailable;
+  }
   const double constants_seconds = since(t_constants);
 
   const verify::LemmaCheckReport report = verify::RunLemmaChecks(*problem, *k, lo);
@@ -168,11 +151,16 @@ int RunVerify(const VerifyCliOptions& o) {
     out << "verify " << verify::MethodName(lo.method) << " on " << problem->name() << " (delta "
         << lo.controller.delta << ", ebar " << o.ebar << ", qbar " << o.qbar << "), constants: "
         << k->source << "\n";
-    for (const auto& c : report.checks)
+    for (const auto& c : report.checks) {
       out << "  " << std::left << std::setw(26) << c.name << std::setw(9) << c.version << std::right
           << " samples " << std::setw(6) << c.samples << "  violations " << std::setw(6)
-          << c.violations << "  min slack " << std::setw(13) << c.min_slack
-          << (c.hypotheses_met ? "" : "  [hypotheses unmet]") << "\n";
+          << c.violations << "  min slack " << std::setw(13) << c.min_slack << "  "
+          << (c.status == verify::CheckStatus::kHeld       ? "held"
+              : c.status == verify::CheckStatus::kViolated ? "VIOLATED"
+                                                           : "NOT CHECKED")
+          << "\n";
+      if (!c.status_reason.empty()) out << "      " << c.status_reason << "\n";
+    }
   }
   (o.json_path == "-" ? std::cerr : std::cout)
       << SummaryLine(verify::MethodName(lo.method), problem->name(), report, exit_code) << "\n";
@@ -182,9 +170,10 @@ int RunVerify(const VerifyCliOptions& o) {
 const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   auto o = std::make_shared<VerifyCliOptions>();
   auto* sub = root.add_subcommand(
-      "verify", "Check the decay lemmas (docs/theory.md 4) on sampled states. Exit 0: no provable row "
-                "whose hypotheses hold has a violation; 1: one has (paper rows and rows with unmet "
-                "hypotheses never change the exit code)");
+      "verify", "Check the decay lemmas (docs/theory.md 4) on sampled states. Exit 0: no violation in the "
+                "provable rows checked; 1: a provable row whose hypotheses hold has a violation; 2: no "
+                "provable row was checked (hypotheses unmet or no state evaluated). Paper rows and rows "
+                "not checked never make it 0 or 1");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
   sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)");
@@ -196,11 +185,13 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)");
   sub->add_option("--S", o->S, "starting radius (default: the problem's)");
   sub->add_option("--s", o->s, "target radius (default: the problem's)");
+  sub->add_option("--margin", o->margin, "Rc = Sstar + margin, as the main job's --margin (default ehat + qhat)");
   sub->add_option("--seed", o->seed, "seed (default 1)");
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--constants", o->constants,
-                  "auto | theory | certified | sampled (default auto: docs/theory.md 8 for e1-e5, else certified, "
-                  "else sampled estimates)");
+                  "auto | theory | certified | sampled (default auto: docs/theory.md 8 for e1-e5 at S = 1, "
+                  "s = 0.4, else the main job's certified quantities, else sampled estimates; the last two "
+                  "on the main job's balls)");
   sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");

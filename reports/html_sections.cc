@@ -843,7 +843,9 @@ std::string HtmlChecksSection(const json& doc) {
       "<p>Decay inequalities of docs/theory.md section 4 evaluated on sampled states. A sampled check "
       "is evidence, not a proof: \"0 violations\" means none was found among the samples. "
       "<i>paper</i> (seed) rows test the paper's claims, <i>provable</i> rows the corrected "
-      "statements; a provable violation with its hypotheses met indicates a bug.</p>\n"
+      "statements; a provable violation with its hypotheses met indicates a bug. A row whose "
+      "hypotheses fail, or where no state was evaluated, is <i>not checked</i>: it shows nothing, "
+      "whatever its counts.</p>\n"
       "<table class=\"data checks\"><thead><tr>";
   for (const auto& c : cols) body += "<th>" + EscapeHtml(c) + "</th>";
   body += "<th>status</th></tr></thead><tbody>\n";
@@ -851,7 +853,18 @@ std::string HtmlChecksSection(const json& doc) {
     const auto violations = r.is_object() && r.contains("violations") ? AsNumber(r["violations"]) : std::nullopt;
     const std::string version = r.is_object() ? FindString(r, "version").value_or("") : "";
     std::string status = "—", cls;
-    if (violations) {
+    const auto row_status = r.is_object() ? FindString(r, "status") : std::nullopt;
+    const auto samples = r.is_object() && r.contains("samples") ? AsNumber(r["samples"]) : std::nullopt;
+    const bool unmet = r.is_object() && r.contains("hypotheses_met") && r["hypotheses_met"] == false;
+    if ((row_status && *row_status == "not-checked") || (!row_status && (unmet || (samples && *samples == 0)))) {
+      // Never shown as holding: its hypotheses failed or no state was evaluated.
+      status = "NOT CHECKED";
+      if (auto why = FindString(r, "status_reason"); why && !why->empty()) status += ": " + EscapeHtml(*why);
+      else if (unmet) status += " (hypotheses not met)";
+      else status += " (no state evaluated)";
+      if (violations && *violations > 0) status += " (" + EscapeHtml(FormatApprox(*violations)) + " violations, not evidence)";
+      cls = "warn-row";
+    } else if (violations) {
       if (*violations == 0) {
         status = "no violation found";
         cls = "ok-row";

@@ -282,10 +282,12 @@ std::string RenderMarkdown(const json& result) {
 
   if (const json* checks = Find(doc, "checks"); checks && checks->is_array() && !checks->empty()) {
     out += "## Lemma checks\n\nSampled evidence, not proofs.\n\n" +
-           Header({"check", "version", "samples", "violations", "min slack", "witness"});
+           Header({"check", "version", "samples", "violations", "min slack", "witness", "status"});
     for (const json& c : *checks) {
       auto get = [&](const char* k) { return c.is_object() && c.contains(k) ? MdScalar(c[k]) : ""; };
-      out += Row({get("name"), get("version"), get("samples"), get("violations"), get("min_slack"), get("witness")});
+      std::string status = get("status");
+      if (status == "not-checked" && !get("status_reason").empty()) status += ": " + get("status_reason");
+      out += Row({get("name"), get("version"), get("samples"), get("violations"), get("min_slack"), get("witness"), status});
     }
     out += "\n";
   }

@@ -33,9 +33,14 @@ json ControllerJson(const verify::ControllerParams& c) {
 }  // namespace
 
 int VerifyExitCode(const verify::LemmaCheckReport& report) {
-  for (const verify::CheckResult& c : report.checks)
-    if (c.version != "paper" && c.hypotheses_met && c.violations > 0) return 1;
+  const verify::LemmaCheckTally t = verify::Tally(report);
+  if (t.provable_violated > 0) return 1;
+  if (t.provable_held == 0) return 2;
   return 0;
+}
+
+std::string VerifyOutcome(int exit_code) {
+  return exit_code == 1 ? "violated" : exit_code == 2 ? "not-checked" : "no-violation";
 }
 
 json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& o,
@@ -47,33 +52,41 @@ json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& o
   params["ebar"] = o.ebar, params["qbar"] = o.qbar, params["samples"] = o.samples;
   params["seed"] = o.seed, params["tol"] = o.tol;
   doc["parameters"] = params;
-  doc["constants"] = {{"source", k.source}, {"certified", k.certified}, {"S", Num(k.S)}, {"s", Num(k.s)},
+  doc["constants"] = {{"source", k.source}, {"certified", k.certified},
+                      {"certified_unavailable", k.certified_unavailable}, {"S", Num(k.S)}, {"s", Num(k.s)},
                       {"ehat", Num(k.ehat)}, {"qhat", Num(k.qhat)}, {"Lhat", Num(k.Lhat)},
                       {"Sstar", Num(k.Sstar)}, {"Lhatstar", Num(k.Lhatstar)}, {"LipL", Num(k.LipL)},
                       {"Lipf", Num(k.Lipf)}, {"Mtilde", Num(k.Mtilde)}, {"shat", Num(k.shat)},
                       {"lhat", Num(k.lhat)}, {"sstar", Num(k.sstar)}, {"wbar", Num(k.wbar)},
                       {"Rc", Num(k.Rc)}};
   json checks = json::array();
-  int paper_violated = 0, provable_violated = 0, provable_violated_hyp = 0;
+  json not_checked = json::array();
   for (const verify::CheckResult& c : report.checks) {
     checks.push_back({{"name", c.name}, {"version", c.version}, {"inequality", c.inequality},
                       {"samples", c.samples}, {"violations", c.violations}, {"skipped", c.skipped},
                       {"min_slack", Num(c.min_slack)}, {"witness", VecJson(c.witness)},
-                      {"hypotheses_met", c.hypotheses_met}, {"hypotheses", c.hypotheses}});
-    if (c.violations > 0) {
-      if (c.version == "paper") ++paper_violated;
-      else if (c.hypotheses_met) ++provable_violated_hyp;
-      else ++provable_violated;
-    }
+                      {"hypotheses_met", c.hypotheses_met}, {"hypotheses", c.hypotheses},
+                      {"status", verify::ToString(c.status)}, {"status_reason", c.status_reason},
+                      {"non_finite", c.non_finite}});
+    if (c.status != verify::CheckStatus::kHeld && c.status != verify::CheckStatus::kViolated)
+      not_checked.push_back(c.name + " (" + c.version + "): " + c.status_reason);
   }
+  const verify::LemmaCheckTally t = verify::Tally(report);
   doc["checks"] = checks;
-  doc["summary"] = {{"paper_rows_violated", paper_violated},
-                    {"provable_rows_violated_with_hypotheses_met", provable_violated_hyp},
-                    {"provable_rows_violated_with_hypotheses_unmet", provable_violated},
+  doc["summary"] = {{"paper_rows_violated", t.paper_with_violations},
+                    {"provable_rows_violated_with_hypotheses_met", t.provable_violated},
+                    {"provable_rows_violated_with_hypotheses_unmet", t.provable_not_checked_with_violations},
+                    {"provable_rows", t.provable},
+                    {"provable_rows_held", t.provable_held},
+                    {"provable_rows_not_checked", t.provable_not_checked},
+                    {"paper_rows_held", t.paper_held},
+                    {"paper_rows_violated_with_hypotheses_met", t.paper_violated},
+                    {"paper_rows_not_checked", t.paper_not_checked},
+                    {"rows_not_checked", not_checked},
                     {"seconds", report.seconds},
                     {"note", "sampling finds candidates only; nothing here is certified"}};
   const int exit_code = VerifyExitCode(report);
-  doc["summary"]["outcome"] = exit_code == 0 ? "no-violation" : "violated";
+  doc["summary"]["outcome"] = VerifyOutcome(exit_code);
   doc["summary"]["exit_code"] = exit_code;
   Provenance full = pv;
   if (!full.seeds.contains("samples")) full.seeds["samples"] = o.seed;

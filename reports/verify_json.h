@@ -17,18 +17,22 @@ namespace fbv::reports {
 
 /// {"command": "verify", "schema_version": 1, "problem", "method", "parameters", "constants",
 ///  "checks": [{name, version, inequality, samples, violations, skipped, min_slack, witness,
-///  hypotheses_met, hypotheses}], "summary", "provenance"}. summary.outcome is "violated" and
-/// summary.exit_code 1 when summary.provable_rows_violated_with_hypotheses_met > 0, else
-/// "no-violation" and 0 (VerifyExitCode). There is no "verdict": sampling certifies nothing.
+///  hypotheses_met, hypotheses, status, status_reason, non_finite}], "summary", "provenance"}.
+/// summary.outcome and summary.exit_code follow VerifyExitCode: "violated" 1, "not-checked" 2,
+/// "no-violation" 0; summary counts the rows by version and status and lists the rows not
+/// checked with the reason. There is no "verdict": sampling certifies nothing.
 nlohmann::json VerifyToJson(const std::string& problem, const verify::LemmaCheckOptions& options,
                             const verify::LemmaCheckReport& report,
                             const Provenance& provenance = {});
 
-/// Exit status of `bounds-check verify` for a report: 1 when a provable row whose hypotheses
-/// hold has a violation (a sampled state contradicts a lemma that should hold: a bug or a
-/// hypothesis the tool does not check), 0 otherwise. Paper rows and rows with unmet hypotheses
-/// may fail without changing it (they document the seed's errata).
+/// Exit status of `bounds-check verify` for a report: 1 when a provable row was violated (its
+/// hypotheses hold and a sampled state contradicts it: a bug or a hypothesis the tool does not
+/// check); else 2 when no provable row held (every one was not checked: nothing was checked);
+/// else 0. Paper rows and rows that were not checked never make it 0 or 1.
 int VerifyExitCode(const verify::LemmaCheckReport& report);
+
+/// "no-violation", "violated" or "not-checked" for an exit status of VerifyExitCode.
+std::string VerifyOutcome(int exit_code);
 
 /// {"command": "simulate", "schema_version": 1, "problem", "method", "parameters", "M", "D",
 ///  "seconds_per_run", "integrator", "runs": [{final_norm, max_norm, seconds, diverged, x0,

@@ -3,7 +3,11 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
+
+#include "bounds/branch_and_bound.h"
 
 #include "verify/controllers.h"
 #include "verify/sampling.h"
@@ -23,22 +27,51 @@ Vec RandomInput(const bounds::Problem& problem, std::mt19937_64& rng, bool verte
   return u;
 }
 
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+/// max / min that keep a NaN of either argument (std::max and std::min drop a NaN second
+/// argument, which would let an undefined sample vanish from an estimate).
+double MaxKeepNan(double a, double b) { return std::isnan(a) || std::isnan(b) ? kNan : std::max(a, b); }
+double MinKeepNan(double a, double b) { return std::isnan(a) || std::isnan(b) ? kNan : std::min(a, b); }
+
 double SampledSup(const bounds::Problem& problem, std::mt19937_64& rng, double R, int samples) {
   double sup = problem.L(Vec::Zero(problem.n()));
   for (int i = 0; i < samples; ++i) {
     // Half on the sphere (where a radially growing L peaks), half inside.
     const Vec x = (i % 2 == 0) ? Vec(R * RandomUnit(rng, problem.n()))
                                : RandomInAnnulus(rng, problem.n(), 0.0, R);
-    sup = std::max(sup, problem.L(x));
+    sup = MaxKeepNan(sup, problem.L(x));
   }
   return sup;
 }
 
 }  // namespace
 
-double EnlargementMargin(double delta, double Mtilde, double ebar, double qbar, double r,
-                         double alpha, double LipL) {
-  return std::max({delta * (Mtilde + qbar), ebar, r, ebar + alpha * alpha * LipL});
+double EnlargementMargin(Method method, double delta, double Mtilde, double ebar, double qbar,
+                         double r, double alpha, double LipL) {
+  double margin = MaxKeepNan(delta * (Mtilde + qbar), ebar);
+  if (method == Method::kDia) margin = MaxKeepNan(margin, r);
+  if (method == Method::kInfc) margin = MaxKeepNan(margin, ebar + alpha * alpha * LipL);
+  return margin;
+}
+
+std::optional<LemmaConstants> TheoryExampleConstantsAtFixedPoint(const std::string& name,
+                                                                 Method method, double delta,
+                                                                 double ebar, double qbar, double r,
+                                                                 double alpha) {
+  std::optional<LemmaConstants> k = TheoryExampleConstants(name, 1.0);
+  if (!k) return std::nullopt;
+  const auto need = [&](const LemmaConstants& c) {
+    return EnlargementMargin(method, delta, c.Mtilde, ebar, qbar, r, alpha, c.LipL);
+  };
+  double margin = need(*k);
+  for (int it = 0; it < 60 && std::isfinite(margin); ++it) {
+    k = TheoryExampleConstants(name, k->Sstar + margin);
+    const double required = need(*k);
+    if (required <= k->Rc - k->Sstar) return k;  // as the lemma checks test it (rounded)
+    margin = std::max(required, margin) * (1 + 1e-3);
+  }
+  return k;
 }
 
 std::optional<LemmaConstants> TheoryExampleConstants(const std::string& name, double Rc) {
@@ -72,6 +105,7 @@ std::optional<LemmaConstants> TheoryExampleConstants(const std::string& name, do
 LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, double s, double ehat,
                                  double qhat, double rho_m, double ebar, int samples,
                                  std::uint64_t seed) {
+  if (samples < 1) throw std::invalid_argument("EstimateConstants: samples must be >= 1, got " + std::to_string(samples));
   std::mt19937_64 rng(seed);
   const int n = problem.n();
   LemmaConstants c;
@@ -99,9 +133,9 @@ LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, doubl
   // LipL, Lipf, Mtilde on B_Rc.
   for (int i = 0; i < samples; ++i) {
     const Vec x = (i % 4 == 0) ? Vec(c.Rc * RandomUnit(rng, n)) : RandomInAnnulus(rng, n, 0.0, c.Rc);
-    for (const Vec& g : problem.EvalL(x).active_gradients) c.LipL = std::max(c.LipL, g.norm());
+    for (const Vec& g : problem.EvalL(x).active_gradients) c.LipL = MaxKeepNan(c.LipL, g.norm());
     const Vec u = RandomInput(problem, rng, i % 2 == 0);
-    c.Mtilde = std::max(c.Mtilde, problem.F(x, u).norm());
+    c.Mtilde = MaxKeepNan(c.Mtilde, problem.F(x, u).norm());
     if (i % 8 == 0) {
       bounds::IVec xi(n), ui(u.size());
       for (int j = 0; j < n; ++j) xi[j] = bounds::Interval(x[j]);
@@ -110,7 +144,8 @@ LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, doubl
       bounds::Mat Jd(J.rows(), J.cols());
       for (int a = 0; a < J.rows(); ++a)
         for (int b = 0; b < J.cols(); ++b) Jd(a, b) = bounds::Mid(J(a, b));
-      c.Lipf = std::max(c.Lipf, Eigen::JacobiSVD<bounds::Mat>(Jd).singularValues()[0]);
+      const bool finite = Jd.allFinite();
+      c.Lipf = finite ? MaxKeepNan(c.Lipf, Eigen::JacobiSVD<bounds::Mat>(Jd).singularValues()[0]) : kNan;
     }
   }
   c.shat = s - ehat - qhat;
@@ -120,7 +155,7 @@ LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, doubl
   DiniAimPoint(problem, Vec::Zero(n), c.shat, SolverPath::kStructured, 24, Vec(), &lhat_value);
   c.lhat = lhat_value;
   for (int i = 0; i < samples / 4; ++i)
-    c.lhat = std::min(c.lhat, problem.L(RandomInAnnulus(rng, n, c.shat, c.Sstar)));
+    c.lhat = MinKeepNan(c.lhat, problem.L(RandomInAnnulus(rng, n, c.shat, c.Sstar)));
   // sstar: bisection on the sampled sup over B_rho against lhat / 4.
   double lo = 0, hi = c.shat;
   for (int it = 0; it < 30; ++it) {
@@ -133,8 +168,68 @@ LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, doubl
   for (int i = 0; i < samples; ++i) {
     const Vec x = (i % 4 == 0) ? Vec(c.sstar / 2 * RandomUnit(rng, n))
                                : RandomInAnnulus(rng, n, c.sstar / 2, c.Rc);
-    c.wbar = std::min(c.wbar, PointwiseDecay(problem, x, nullptr));
+    c.wbar = MinKeepNan(c.wbar, PointwiseDecay(problem, x, nullptr));
   }
+  return c;
+}
+
+std::string QuantityFailures(const bounds::Quantities& q) {
+  std::string failed, not_run;
+  for (const bounds::Quantity* x : q.All()) {
+    if (x->ok()) continue;
+    if (x->stop == "not run") {
+      not_run += (not_run.empty() ? "" : ", ") + x->name;
+    } else {
+      failed += (failed.empty() ? "" : "; ") + x->name + " not finite (search stopped: " + x->stop + ")";
+    }
+  }
+  std::string out = failed;
+  if (!not_run.empty()) out += (out.empty() ? "" : "; ") + std::string("not computed: ") + not_run;
+  if (!q.problems.empty()) {
+    out += " (";
+    for (size_t i = 0; i < q.problems.size(); ++i) out += (i ? "; " : "") + q.problems[i];
+    out += ")";
+  }
+  if (q.violation)
+    out += (out.empty() ? "" : "; ") + std::string("a state with no decay direction was found at |x| = ") +
+           std::to_string(q.violation->norm) + " (the main job is REFUTED there)";
+  return out;
+}
+
+std::optional<LemmaConstants> CertifiedLemmaConstants(const bounds::Problem& p,
+                                                      const bounds::Quantities& q,
+                                                      const bounds::QuantityOptions& qo,
+                                                      double ebar, double budget_seconds,
+                                                      std::string* failure) {
+  const std::string why = QuantityFailures(q);
+  if (!why.empty()) {
+    if (failure) *failure = why;
+    return std::nullopt;
+  }
+  LemmaConstants c;
+  c.S = qo.S.upper(), c.s = qo.s.lower(), c.ehat = qo.ehat.lower(), c.qhat = qo.qhat.lower();
+  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Sstar.rigorous(), c.Lhatstar = q.Lhatstar.rigorous();
+  c.LipL = q.LipL.rigorous(), c.Lipf = q.Lipf.rigorous(), c.Mtilde = q.Mtilde.rigorous();
+  c.shat = q.shat.rigorous(), c.lhat = q.lhat.rigorous(), c.sstar = q.sstar.rigorous();
+  c.wbar = q.wbar.rigorous(), c.Rc = q.Rc;
+  // sup of L over B_{Sstar + ebar}: upper end of a branch and bound (InfC's Z and D).
+  c.Lhatstar_e = std::numeric_limits<double>::infinity();
+  std::string lhatstar_e_note = "Lhatstar_e not enclosed: Z, D take their LipL forms";
+  if (ebar == 0.0) {
+    c.Lhatstar_e = c.Lhatstar, lhatstar_e_note = "Lhatstar_e = Lhatstar (ebar = 0)";
+  } else {
+    bounds::Objective f;
+    f.enclose = [&p](const bounds::IVec& b) { return p.EncloseL(b); };
+    bounds::BnbOptions bo;
+    bo.rel_tol = qo.tol;
+    bo.max_seconds = std::max(0.05, budget_seconds);
+    const double R = (bounds::Interval(c.Sstar) + bounds::Interval(ebar)).upper();
+    const bounds::BnbResult r = bounds::Maximize(f, bounds::Region::Ball(p.n(), R), bo);
+    if (r.finite()) c.Lhatstar_e = r.enclosure.upper(), lhatstar_e_note = "Lhatstar_e by branch and bound";
+  }
+  c.certified = true;
+  c.source = "bounds::ComputeQuantities on the main job's balls (certified enclosures, rigorous sides; " +
+             lhatstar_e_note + ")";
   return c;
 }
 

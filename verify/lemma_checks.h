@@ -10,8 +10,20 @@
 ///
 /// Configuration-level hypotheses (the parameter conditions of the method, (H3), (H4), wbar > 0,
 /// ...) are evaluated once and reported in `hypotheses`; `hypotheses_met` is false when one fails.
+/// Every row carries the hypotheses without which its inequality says nothing:
+///  - the sampled annulus sstar < |x| <= Sstar is not empty;
+///  - rows that use LipL, Lipf or Mtilde: these are finite and the constants ball is large enough
+///    (Rc - Sstar >= EnlargementMargin, docs/theory.md 2.4 item 1);
+///  - rows whose bound contains -wbar (every decay claim): wbar > 0 and finite (with wbar < 0 the
+///    bound is positive and the inequality holds trivially);
+///  - rows that are identities without noise (L3-P1 with q = 0, L3-P2 with e = 0): qbar > 0, ebar > 0.
 /// Per-state preconditions (|x| > sstar, the state of DiA-2 for DiA-3, ...) decide whether a state
-/// counts; states that fail them are counted in `skipped`.
+/// counts; states that fail them are counted in `skipped`. A state where either side is not
+/// finite counts as a violation (`non_finite`): it never holds.
+///
+/// Each row ends in one status (CheckStatus): held, violated, or not checked (hypotheses unmet, or
+/// no state was evaluated). Only provable rows that held or were violated say something about a
+/// lemma; a row that was not checked is never counted as holding.
 ///
 /// Sampling finds candidates; nothing here is a certificate (the constants may be sampled
 /// estimates too, see verify/constants.h).
@@ -26,6 +38,15 @@
 
 namespace fbv::verify {
 
+/// The outcome of one row.
+enum class CheckStatus {
+  kHeld,        ///< hypotheses met, evaluated on >= 1 state, no violation
+  kViolated,    ///< hypotheses met, some state violates it (or gave a non-finite value)
+  kNotChecked,  ///< hypotheses unmet, or no state was evaluated: says nothing
+};
+/// "held", "violated", "not-checked" (the JSON spelling).
+std::string ToString(CheckStatus status);
+
 /// One inequality on the sampled states.
 struct CheckResult {
   std::string name;        ///< the docs/theory.md section 4 row, e.g. "Thm 2 true flow"
@@ -36,8 +57,11 @@ struct CheckResult {
   int skipped = 0;         ///< states whose per-state precondition failed
   double min_slack = std::numeric_limits<double>::infinity();
   Vec witness;             ///< the state of min_slack (empty for formula rows)
+  int non_finite = 0;      ///< states where a side was NaN or infinite (counted as violations)
   bool hypotheses_met = true;
   std::string hypotheses;  ///< the configuration-level conditions and their values
+  CheckStatus status = CheckStatus::kNotChecked;
+  std::string status_reason;  ///< why not checked (the unmet conditions), or what was violated
 };
 
 /// Options of a lemma-check run.
@@ -58,6 +82,17 @@ struct LemmaCheckReport {
   LemmaConstants constants;
   double seconds = 0.0;
 };
+
+/// Counts of the rows by version and status.
+struct LemmaCheckTally {
+  int provable = 0, provable_held = 0, provable_violated = 0, provable_not_checked = 0;
+  int provable_not_checked_with_violations = 0;  ///< informative only: hypotheses unmet
+  int paper = 0, paper_held = 0, paper_violated = 0, paper_not_checked = 0;
+  int paper_with_violations = 0;  ///< paper rows with a violation, whatever their status
+  /// "name (version): reason" of the first provable row that was not checked (empty if none).
+  std::string first_provable_not_checked;
+};
+LemmaCheckTally Tally(const LemmaCheckReport& report);
 
 /// Runs every row of docs/theory.md section 4 that belongs to options.method (Lemma 1 for all).
 LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConstants& constants,
