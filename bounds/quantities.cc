@@ -418,7 +418,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         x *= (lo + (hi - lo) * u01(gen)) / nx;
         if (!early.CertainlyContains(x)) continue;
         const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-        if (d.lower() > 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
+        if (d.lower() >= 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
       }
     }
   }
@@ -706,28 +706,28 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       x *= (inner + (Q.Rc - inner) * u01(gen)) / nx;
       if (!annulus.CertainlyContains(x)) continue;
       const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-      if (d.lower() > 0.0)
+      if (d.lower() >= 0.0)
         Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), "sstar/2 <= |x| <= Rc"};
     }
     if (!Q.violation) {
       Objective f;
       f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "wbar");
-      bo.stop_at_point = -std::numeric_limits<double>::min();
+      bo.stop_at_point = 0.0;  // a state with w <= 0 refutes (wbar > 0 is needed)
       const BnbResult r = Minimize(f, annulus, bo);
       Absorb(Q.wbar, r);
       Q.wbar.enclosure = r.enclosure;
       Q.wbar.witness = r.witness;
-      if (r.witness && r.witness_value.upper() < 0.0) {
+      if (r.witness && r.witness_value.upper() <= 0.0) {
         const Interval d = p.EncloseDini(PointBox(*r.witness), InputBox(p));
-        if (d.lower() > 0.0)
+        if (d.lower() >= 0.0)
           Q.violation = DecayViolation{*r.witness, d, p.EncloseL(PointBox(*r.witness)), r.witness->norm(),
                                        "sstar/2 <= |x| <= Rc"};
       }
     }
     if (Q.violation) {
       Q.wbar.witness = Q.violation->x;
-      // w(x) <= -lo D < 0 at the counterexample, so wbar < 0.
+      // w(x) <= -lo D <= 0 at the counterexample, so wbar <= 0.
       Q.wbar.enclosure = HullOf(std::min(Q.wbar.ok() ? Q.wbar.enclosure.lower() : -kInf,
                                          -Q.violation->min_dini.lower()),
                                 -Q.violation->min_dini.lower());

@@ -56,10 +56,11 @@ struct Quantity {
 };
 
 /// A state where no input decreases L: lo of the enclosure of min_u D_{f(x,u)} L(x) over all U
-/// is > 0 (re-checked by interval evaluation at the point).
+/// is >= 0 (re-checked by interval evaluation at the point). Then w(x) <= 0, so wbar <= 0 and
+/// no certificate (which needs wbar > 0) exists; f = 0 for every u (D = 0) is such a state.
 struct DecayViolation {
   Vec x;
-  Interval min_dini;   ///< enclosure of {D_{f(x,u)} L(x) : u in U}; lower end > 0
+  Interval min_dini;   ///< enclosure of {D_{f(x,u)} L(x) : u in U}; lower end >= 0
   Interval L;          ///< enclosure of L(x)
   double norm = 0.0;
   /// Why x lies in the decay annulus sstar/2 <= |x| <= Rc of every valid certificate.
