@@ -90,7 +90,7 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
     f.margin = -r.counterexample->min_dini;
     f.reason = "no-decay-direction";
     f.detail = "at the witness every u in U gives D_{f(x,u)} L(x) >= " +
-               std::to_string(r.counterexample->min_dini.lower()) + " > 0 (interval re-check over all of U)";
+               std::to_string(r.counterexample->min_dini.lower()) + " >= 0 (interval re-check over all of U): w(x) <= 0";
     out.push_back(f);
   }
   if (r.method == "dia") {
@@ -192,6 +192,7 @@ std::optional<std::string> CertifyOptions::Validate() const {
   if (!positive(s)) return "--s must be a finite number > 0";
   if (!nonneg(ehat)) return "--ehat must be a finite number >= 0";
   if (!nonneg(qhat)) return "--qhat must be a finite number >= 0";
+  if (margin && !(std::isfinite(*margin) && *margin >= 0.0)) return "--margin must be a finite number >= 0";
   if (!positive(delta)) return "--delta must be a finite number > 0";
   if (!positive(r)) return "--r must be a finite number > 0";
   if (!positive(alpha)) return "--alpha must be a finite number > 0";

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Exceptions for bad user input and usage. Mathematical outcomes are never exceptions: they are
-/// verdicts (bounds/verdict.h). `main` maps UsageError to exit 64, InputError to 65 and any other
-/// std::exception to 70.
+/// verdicts (bounds/verdict.h). `main` maps UsageError to exit 64, InputError to 65, OutputError
+/// to 73 and any other std::exception to 70.
 
 #include <stdexcept>
 #include <string>
@@ -36,6 +36,12 @@ class InputError : public std::runtime_error {
   std::string file_;
   int line_ = 0;
   int col_ = 0;
+};
+
+/// An output file that cannot be created or written. what() names the path and the reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 }  // namespace fbv::bounds

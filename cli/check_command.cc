@@ -1,7 +1,6 @@
 // The main job: `bounds-check --method obc|dia|infc --problem NAME ...` (root options).
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -13,8 +12,10 @@
 #include "bounds/progress.h"
 #include "clf/registry.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "reports/certification_json.h"
 #include "reports/report.h"
+#include "reports/verify_json.h"
 
 namespace fbv::cli {
 
@@ -96,7 +97,7 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   if (r.counterexample) {
     out << "  counterexample x = " << Point(r.counterexample->x) << ", |x| = " << FormatUp(r.counterexample->norm, 6)
         << "\n  min over u in U of D_{f(x,u)} L(x) in " << I6(r.counterexample->min_dini)
-        << " > 0: no input decreases L there\n";
+        << " >= 0: no input decreases L there\n";
     if (!r.counterexample->why_in_annulus.empty())
       out << "  in the decay annulus of every certificate: " << r.counterexample->why_in_annulus << "\n";
   }
@@ -116,17 +117,9 @@ int ExitCode(bounds::Verdict v) {
   return kExitInconclusive;
 }
 
-void WriteJson(const std::string& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << j.dump(2) << "\n";
-  if (!f) throw std::runtime_error("cannot write " + path);
-}
-
 int RunCheck(const CheckOptions& o) {
   if (o.problem.empty()) throw bounds::UsageError("--problem is required");
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
   bounds::CertifyOptions co;
   co.method = o.method;
   co.S = ParseDecimal("S", o.S);
@@ -141,6 +134,9 @@ int RunCheck(const CheckOptions& o) {
   co.budget_seconds = o.budget_seconds;
   co.parallel = !o.serial;
   if (auto msg = co.Validate()) throw bounds::UsageError(*msg);
+  CheckOutputPaths("--json", o.json_path, "--report", o.report_path);
+  std::ostream& text = TextStream(o.json_path);
+  std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
   const bounds::ProblemDefaults def = p->defaults();
   const double S_eff = co.S ? co.S->lower() : def.S;
   const double s_eff = co.s ? co.s->upper() : def.s;
@@ -164,17 +160,20 @@ int RunCheck(const CheckOptions& o) {
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     doc = reports::FindSJson(fs, pv);
     if (!o.quiet) {
-      std::cout << "--find-S: " << fs.trials.size() << " trials in " << bounds::FormatUp(fs.seconds, 3) << " s\n";
+      text << "--find-S: " << fs.trials.size() << " trials in " << bounds::FormatUp(fs.seconds, 3) << " s\n";
       for (const bounds::FindSTrial& t : fs.trials)
-        std::cout << "  S = " << bounds::FormatExact(t.S) << ": " << bounds::ToString(t.verdict)
-                  << (t.reason.empty() ? "" : " (" + t.reason + ")") << ", wbar >= "
-                  << (std::isfinite(t.wbar_lower) ? bounds::FormatDown(t.wbar_lower, 6) : "n/a") << "\n";
-      if (fs.S_max) std::cout << "S_max = " << bounds::FormatDown(*fs.S_max, 6) << " (" << fs.reason << ")\n\n";
-      else std::cout << "no S certified: " << fs.reason << "\n\n";
+        text << "  S = " << bounds::FormatExact(t.S) << ": " << bounds::ToString(t.verdict)
+             << (t.reason.empty() ? "" : " (" + t.reason + ")") << ", wbar >= "
+             << (std::isfinite(t.wbar_lower) ? bounds::FormatDown(t.wbar_lower, 6) : "n/a") << "\n";
+    }
+    // The answer of --find-S, printed with --quiet too.
+    if (fs.S_max) text << "S_max = " << bounds::FormatDown(*fs.S_max, 6) << " (" << fs.reason << ")\n";
+    else text << "no S certified: " << fs.reason << "\n";
+    if (!o.quiet) {
       const bounds::CertifyResult* base = fs.at_S_max ? &*fs.at_S_max : fs.best_attempt ? &*fs.best_attempt : nullptr;
       if (base) {
-        std::cout << (fs.at_S_max ? "at S_max:\n" : "best attempt (not certified):\n");
-        PrintResult(std::cout, *base);
+        text << (fs.at_S_max ? "\nat S_max:\n" : "\nbest attempt (not certified):\n");
+        PrintResult(text, *base);
       }
     }
     verdict = fs.S_max ? bounds::Verdict::kCertified
@@ -184,12 +183,12 @@ int RunCheck(const CheckOptions& o) {
     progress.Finish();
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     doc = reports::CertificationJson(r, pv);
-    if (!o.quiet) PrintResult(std::cout, r);
+    if (!o.quiet) PrintResult(text, r);
     verdict = r.certificate.verdict;
   }
-  if (!o.json_path.empty()) WriteJson(o.json_path, doc);
+  if (!o.json_path.empty()) reports::WriteJsonTo(doc, o.json_path);
   if (!o.report_path.empty()) reports::WriteReportFiles(doc, o.report_path);
-  if (o.quiet) std::cout << bounds::ToString(verdict) << "\n";
+  if (o.quiet) text << bounds::ToString(verdict) << "\n";
   return ExitCode(verdict);
 }
 
@@ -207,12 +206,14 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   root.add_option("--r", o->r, "DiA aiming radius (default: the problem's)");
   root.add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
   root.add_option("--margin", o->margin, "Rc = Sstar + margin (default ehat + qhat)");
-  root.add_option("--tol", o->tol, "relative tolerance of every search (default 1e-3)");
-  root.add_option("--budget-seconds", o->budget_seconds, "wall-clock budget of one certification (default 8)");
-  root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)");
-  root.add_option("--json", o->json_path, "write the result document (JSON) to FILE");
+  root.add_option("--tol", o->tol, "relative tolerance of every search (default 1e-3)")->check(NumberBetween(0, 1));
+  root.add_option("--budget-seconds", o->budget_seconds, "wall-clock budget of one certification (default 8)")
+      ->check(PositiveNumber());
+  root.add_option("--find-S-budget-seconds", o->find_S_budget_seconds, "total budget of --find-S (default 240)")
+      ->check(PositiveNumber());
+  root.add_option("--json", o->json_path, "write the result document (JSON) to FILE ('-' for stdout)");
   root.add_option("--report", o->report_path, "write an HTML report (and a Markdown summary) to FILE.html");
-  root.add_flag("--quiet,-q", o->quiet, "print only the verdict, no progress on stderr");
+  root.add_flag("--quiet,-q", o->quiet, "print only the verdict (and with --find-S the S_max line), no progress on stderr");
   root.add_flag("--find-S", o->find_S, "search the largest certified S (bisection on certified verdicts)");
   root.add_flag("--serial", o->serial, "use one core");
   d.OnRoot([o, &root] {

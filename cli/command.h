@@ -13,7 +13,8 @@
 /// The main job (no subcommand: `bounds-check --method obc --problem endi`) adds its options to
 /// the root app and calls d.OnRoot. A runner returns the process exit code (0 CERTIFIED,
 /// 1 REFUTED, 2 INCONCLUSIVE, or 0 for commands without a verdict) and throws
-/// bounds::UsageError / bounds::InputError for bad input.
+/// bounds::UsageError / bounds::InputError for bad input, bounds::OutputError for an output that
+/// cannot be written (cli/output.h checks the paths before the computation).
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -28,6 +29,7 @@ inline constexpr int kExitInconclusive = 2;
 inline constexpr int kExitUsage = 64;
 inline constexpr int kExitInput = 65;
 inline constexpr int kExitInternal = 70;
+inline constexpr int kExitCannotCreate = 73;  ///< an output file cannot be created or written
 
 /// Collects what to run once the command line is parsed.
 class Dispatch {

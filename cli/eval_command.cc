@@ -16,6 +16,7 @@
 #include "clf/endi_problem.h"
 #include "clf/registry.h"
 #include "cli/command.h"
+#include "cli/output.h"
 
 namespace fbv::cli {
 
@@ -138,13 +139,15 @@ void Emit(const std::string& json, const std::string& summary, const std::string
     std::cout << json;
   } else {
     std::ofstream f(path);
-    if (!f) throw bounds::UsageError("eval --json: cannot write '" + path + "'");
+    if (!f) throw bounds::OutputError("eval --json: cannot create " + path);
     f << json;
-    if (!f) throw bounds::UsageError("eval --json: cannot write '" + path + "'");
+    f.close();
+    if (!f) throw bounds::OutputError("eval --json: cannot write " + path);
   }
 }
 
 int RunEval(const EvalOptions& o) {
+  if (!o.json.empty()) CheckWritable("eval --json", o.json, true);
   const std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
   if (o.sub != nullptr && !o.sub->remaining().empty())
     throw bounds::UsageError("eval --problem " + p->name() + ": unexpected argument '" + o.sub->remaining().front() + "'");

@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   } catch (const bounds::InputError& e) {
     std::cerr << "bounds-check: " << e.what() << "\n";
     return cli::kExitInput;
+  } catch (const bounds::OutputError& e) {
+    std::cerr << "bounds-check: " << e.what() << "\n";
+    return cli::kExitCannotCreate;
   } catch (const std::exception& e) {
     std::cerr << "bounds-check: internal error: " << e.what() << "\n";
     return cli::kExitInternal;

@@ -7,6 +7,7 @@
 
 #include "bounds/errors.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "reports/report.h"
 
 namespace fbv::cli {
@@ -27,14 +28,9 @@ int RunReport(const ReportOptions& options) {
   const nlohmann::json result = reports::ReadResultFile(options.result_path);  // InputError -> 65
   const std::string html = options.output_path.empty() ? DefaultOutput(options.result_path)
                                                        : options.output_path;
-  if (html == options.result_path) {
-    throw bounds::UsageError("report: the output " + html + " would overwrite the result file");
-  }
-  try {
-    reports::WriteReportFiles(result, html);
-  } catch (const std::runtime_error& e) {
-    throw bounds::UsageError(std::string("report: ") + e.what());
-  }
+  // Neither the HTML file nor the .md beside it may be the result file; both must be writable.
+  CheckOutputPaths("", "", "report -o", html, options.result_path);
+  reports::WriteReportFiles(result, html);  // OutputError -> 73
   if (!options.quiet) {
     std::cerr << "bounds-check: wrote " << html << " and " << reports::MarkdownPathFor(html) << "\n";
   }

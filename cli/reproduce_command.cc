@@ -12,6 +12,7 @@
 #include "bounds/errors.h"
 #include "bounds/progress.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
 #include "verify/reproduce.h"
@@ -50,6 +51,7 @@ void PrintTables(std::ostream& out, const verify::ReproduceResult& r) {
 }
 
 int RunReproduce(ReproduceCliOptions o) {
+  CheckOutputPaths("--json", o.json_path, "--report", o.report_path);
   if (o.repro.threads <= 0) o.repro.threads = std::max(1u, std::thread::hardware_concurrency());
   // Progress on stderr (runs done of cells x runs, cells done, ETA): terminal only, not --quiet.
   bounds::Progress progress({.quiet = o.quiet});
@@ -72,10 +74,11 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   o->repro.threads = 0;
   auto* sub = root.add_subcommand("reproduce", "Reproduce the seed's case study (Tables 2-4)");
   sub->add_option("--problem", o->repro.problem, "problem (default endi)");
-  sub->add_option("--T", o->repro.T, "horizon (default 20)");
-  sub->add_option("--runs", o->repro.runs, "initial states per cell (default 20)");
-  sub->add_option("--seed", o->repro.seed, "seed of initial states and noise (default 1)");
-  sub->add_option("--threads", o->repro.threads, "worker threads (default: all cores)");
+  sub->add_option("--T", o->repro.T, "horizon (default 20; at most 1e7 sampling steps)")->check(PositiveNumber());
+  sub->add_option("--runs", o->repro.runs, "initial states per cell (default 20)")->check(IntegerBetween(1, kMaxIntOption));
+  sub->add_option("--seed", o->repro.seed, "seed of initial states and noise (default 1)")->check(UnsignedInteger());
+  sub->add_option("--threads", o->repro.threads, "worker threads (default: all cores)")
+      ->check(IntegerBetween(1, kMaxThreads));
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no tables, no progress");

@@ -10,6 +10,7 @@
 #include "bounds/errors.h"
 #include "bounds/progress.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
@@ -33,6 +34,8 @@ struct SimulateCliOptions {
 };
 
 int RunSimulate(const SimulateCliOptions& o) {
+  CheckOutputPaths("--json", o.json_path, "--report", o.report_path);
+  verify::CheckSimulationHorizon(o.T, o.delta);
   const auto problem = clf::MakeProblem(o.problem);
   verify::SimulationOptions so;
   so.method = verify::ParseMethod(o.method);
@@ -82,19 +85,20 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   auto* sub = root.add_subcommand("simulate", "Sample-and-hold simulation under ME and SD (docs/theory.md 6)");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
-  sub->add_option("--delta", o->delta, "sampling period (default 0.25)");
-  sub->add_option("--ebar", o->ebar, "measurement-error bound (default 0)");
-  sub->add_option("--qbar", o->qbar, "disturbance bound (default 0)");
-  sub->add_option("--runs", o->runs, "number of initial states (default 20)");
-  sub->add_option("--T", o->T, "horizon (default 20)");
-  sub->add_option("--seed", o->seed, "seed of initial states and noise (default 1)");
-  sub->add_option("--S", o->S, "norm of the initial states (default: the problem's S)");
-  sub->add_option("--r", o->r, "DiA aiming radius (default 0.1)");
-  sub->add_option("--alpha", o->alpha, "InfC parameter (default 0.1)");
+  sub->add_option("--delta", o->delta, "sampling period (default 0.25)")->check(PositiveNumber());
+  sub->add_option("--ebar", o->ebar, "measurement-error bound (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--qbar", o->qbar, "disturbance bound (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--runs", o->runs, "number of initial states (default 20)")->check(IntegerBetween(1, kMaxIntOption));
+  sub->add_option("--T", o->T, "horizon (default 20; at most 1e7 sampling steps)")->check(PositiveNumber());
+  sub->add_option("--seed", o->seed, "seed of initial states and noise (default 1)")->check(UnsignedInteger());
+  sub->add_option("--S", o->S, "norm of the initial states (default: the problem's S)")->check(PositiveNumber());
+  sub->add_option("--r", o->r, "DiA aiming radius (default 0.1)")->check(PositiveNumber());
+  sub->add_option("--alpha", o->alpha, "InfC parameter (default 0.1)")->check(PositiveNumber());
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--noise", o->noise, "ball | sphere: where e_k, q_k are drawn (default ball)");
   sub->add_option("--integrator", o->integrator, "auto | exact | odeint (default auto)");
-  sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)");
+  sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)")
+      ->check(IntegerBetween(1, kMaxThreads));
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no summary on stdout, no progress on stderr");

@@ -13,6 +13,7 @@
 #include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
@@ -95,6 +96,7 @@ int RunVerify(const VerifyCliOptions& o) {
   const auto since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
+  CheckOutputPaths("--json", o.json_path, "--report", o.report_path);
   const auto problem = clf::MakeProblem(o.problem);
   const bounds::ProblemDefaults d = problem->defaults();
   verify::LemmaCheckOptions lo;
@@ -109,6 +111,7 @@ int RunVerify(const VerifyCliOptions& o) {
   if (o.ebar < 0 || o.qbar < 0) throw bounds::UsageError("--ebar and --qbar must be >= 0");
   lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
   const double S = o.S > 0 ? o.S : d.S, s = o.s > 0 ? o.s : d.s;
+  if (!(s < S)) throw bounds::UsageError("--s must be smaller than --S");
 
   // The constants: the enlarged ball needs Mtilde and LipL, so iterate the margin twice.
   const auto t_constants = std::chrono::steady_clock::now();
@@ -187,21 +190,23 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
                 "hypotheses never change the exit code)");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
-  sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)");
-  sub->add_option("--delta", o->delta, "sampling period (default: the problem's)");
-  sub->add_option("--r", o->r, "DiA radius (default: the problem's)");
-  sub->add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
-  sub->add_option("--ebar", o->ebar, "measurement error drawn in the ball (default 0)");
-  sub->add_option("--qbar", o->qbar, "disturbance drawn in the ball (default 0)");
-  sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)");
-  sub->add_option("--S", o->S, "starting radius (default: the problem's)");
-  sub->add_option("--s", o->s, "target radius (default: the problem's)");
-  sub->add_option("--seed", o->seed, "seed (default 1)");
+  sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)")
+      ->check(IntegerBetween(3, kMaxIntOption));
+  sub->add_option("--delta", o->delta, "sampling period (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--r", o->r, "DiA radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--ebar", o->ebar, "measurement error drawn in the ball (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--qbar", o->qbar, "disturbance drawn in the ball (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)")->check(PositiveNumber());
+  sub->add_option("--S", o->S, "starting radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--s", o->s, "target radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--seed", o->seed, "seed (default 1)")->check(UnsignedInteger());
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--constants", o->constants,
                   "auto | theory | certified | sampled (default auto: docs/theory.md 8 for e1-e5, else certified, "
                   "else sampled estimates)");
-  sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
+  sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)")
+      ->check(PositiveNumber());
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no table and no progress; only the summary line");

@@ -205,13 +205,13 @@ void AddDecaySamples(json& doc, const bounds::Problem& problem, int count) {
 
 void WriteReportFiles(const json& result, const std::string& html_path) {
   const std::string md_path = MarkdownPathFor(html_path);
-  if (md_path == html_path) throw std::runtime_error("report path " + html_path + " ends in .md");
+  if (md_path == html_path) throw bounds::UsageError("report path " + html_path + " ends in .md");
   auto write = [](const std::string& path, const std::string& text) {
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot write " + path);
+    if (!file) throw bounds::OutputError("cannot create " + path);
     file << text;
     file.close();
-    if (!file) throw std::runtime_error("cannot write " + path);
+    if (!file) throw bounds::OutputError("cannot write " + path);
   };
   const json* doc = &result;
   json with_samples;

@@ -17,8 +17,8 @@ namespace fbv::reports {
 /// `result` is a result document of any command (main job, verify, simulate, reproduce); its
 /// "command" key says which. A certify document without "decay_samples" whose problem is a
 /// built-in (clf::BuiltinProblemNames) gets them via AddDecaySamples for the plot; for problem
-/// files, call AddDecaySamples with the problem before. Throws std::runtime_error when a file
-/// cannot be written.
+/// files, call AddDecaySamples with the problem before. Throws bounds::OutputError when a file
+/// cannot be created or written, bounds::UsageError when `html_path` ends in .md.
 void WriteReportFiles(const nlohmann::json& result, const std::string& html_path);
 
 /// The HTML text of the report (deterministic for a given result): one self-contained file,

@@ -163,13 +163,17 @@ json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceR
 }
 
 void WriteJsonTo(const json& doc, const std::string& path) {
+  const std::string text = doc.dump(2) + "\n";  // before opening: a failed dump leaves no empty file
   if (path == "-") {
-    std::cout << doc.dump(2) << "\n";
+    std::cout << text << std::flush;
+    if (!std::cout) throw bounds::OutputError("cannot write the JSON document to stdout");
     return;
   }
-  std::ofstream out(path);
-  if (!out) throw bounds::UsageError("cannot write " + path);
-  out << doc.dump(2) << "\n";
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw bounds::OutputError("cannot create " + path);
+  out << text;
+  out.close();
+  if (!out) throw bounds::OutputError("cannot write " + path);
 }
 
 }  // namespace fbv::reports

@@ -45,7 +45,7 @@ nlohmann::json ReproduceToJson(const verify::ReproduceOptions& options,
                                const Provenance& provenance = {});
 
 /// Writes `doc` (indented by 2) to `path`, or to stdout when path is "-". Throws
-/// bounds::UsageError when the file cannot be opened.
+/// bounds::OutputError when the file cannot be created or written.
 void WriteJsonTo(const nlohmann::json& doc, const std::string& path);
 
 }  // namespace fbv::reports

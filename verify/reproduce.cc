@@ -158,6 +158,9 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
                           const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<bounds::Problem> problem = clf::MakeProblem(options.problem);
+  // Checked here: Simulate runs in the worker threads below, where an exception would terminate.
+  for (double d : options.deltas) CheckSimulationHorizon(options.T, d);
+  if (options.runs < 1) throw bounds::UsageError("--runs must be at least 1");
   struct Job {
     Method method;
     double delta, ebar, qbar;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "bounds/errors.h"
@@ -108,12 +109,30 @@ Vec FlowOneStep(const bounds::Problem& problem, const Vec& x, const Vec& u, cons
   return Eigen::Map<const Vec>(s.data(), n);
 }
 
+void CheckSimulationHorizon(double T, double delta) {
+  if (!(std::isfinite(delta) && delta > 0)) throw bounds::UsageError("--delta must be a finite number > 0");
+  if (!(std::isfinite(T) && T > 0)) throw bounds::UsageError("--T must be a finite number > 0");
+  const double steps = std::round(T / delta);
+  const auto text = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  if (!(steps >= 1))
+    throw bounds::UsageError("--T " + text(T) + " is shorter than half the sampling period delta = " + text(delta) +
+                             ": no sampling step");
+  if (!(steps <= kMaxSimulationSteps))
+    throw bounds::UsageError("--T " + text(T) + " with delta = " + text(delta) + " takes " + text(steps) +
+                             " sampling steps, more than the limit " + text(kMaxSimulationSteps));
+}
+
 SimulationResult Simulate(const bounds::Problem& problem, const SimulationOptions& options) {
   SimulationOptions opt = options;
-  if (!(opt.controller.delta > 0)) throw bounds::UsageError("--delta must be positive");
-  if (!(opt.T > 0)) throw bounds::UsageError("--T must be positive");
-  if (!(opt.ebar >= 0) || !(opt.qbar >= 0)) throw bounds::UsageError("--ebar and --qbar must be >= 0");
+  CheckSimulationHorizon(opt.T, opt.controller.delta);
+  if (!(std::isfinite(opt.ebar) && opt.ebar >= 0)) throw bounds::UsageError("--ebar must be a finite number >= 0");
+  if (!(std::isfinite(opt.qbar) && opt.qbar >= 0)) throw bounds::UsageError("--qbar must be a finite number >= 0");
   if (opt.runs < 1) throw bounds::UsageError("--runs must be at least 1");
+  if (!std::isfinite(opt.S)) throw bounds::UsageError("--S must be a finite number");
   if (!(opt.S > 0)) opt.S = problem.defaults().S;
   const bool exact = UseExact(problem, opt.integrator);
   std::vector<Vec> x0 = opt.initial_states.empty()

@@ -24,6 +24,15 @@ namespace fbv::verify {
 /// Absolute and relative tolerance of the odeint (dopri5) flow between samples.
 inline constexpr double kOdeintTolerance = 1e-10;
 
+/// The most sampling steps one run may take (round(T / delta)): each step is stored (x(k delta)
+/// for the curves), so a horizon beyond this is refused rather than allowed to exhaust memory.
+inline constexpr double kMaxSimulationSteps = 1e7;
+
+/// Throws bounds::UsageError naming the option unless T and delta are finite and > 0 and the
+/// run takes between 1 and kMaxSimulationSteps sampling steps (round(T / delta)): T = inf or
+/// 1e30 once gave zero steps and reported the initial state as the final one.
+void CheckSimulationHorizon(double T, double delta);
+
 /// How the flow between samples is computed.
 enum class Integrator { kAuto, kExact, kOdeint };
 
