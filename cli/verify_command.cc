@@ -15,6 +15,7 @@
 #include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "cli/command.h"
+#include "cli/output.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
@@ -66,6 +67,7 @@ int RunVerify(const VerifyCliOptions& o) {
   const auto since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
+  CheckOutputPaths("--json", o.json_path, "--report", o.report_path);
   const auto problem = clf::MakeProblem(o.problem);
   const bounds::ProblemDefaults d = problem->defaults();
   verify::LemmaCheckOptions lo;
@@ -79,6 +81,7 @@ int RunVerify(const VerifyCliOptions& o) {
   if (o.samples < 3) throw bounds::UsageError("--samples must be at least 3");
   if (o.ebar < 0 || o.qbar < 0) throw bounds::UsageError("--ebar and --qbar must be >= 0");
   lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
+  if (!((o.s > 0 ? o.s : d.s) < (o.S > 0 ? o.S : d.S))) throw bounds::UsageError("--s must be smaller than --S");
 
   // The constants. Certified and sampled ones live on the main job's balls (the same
   // bounds::MainJobQuantityOptions); the closed forms of docs/theory.md 8 on the smallest ball of
@@ -176,23 +179,26 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
                 "not checked never make it 0 or 1");
   sub->add_option("--method", o->method, "dia | obc | infc (default obc)");
   sub->add_option("--problem", o->problem, "built-in name or problem file (default endi)");
-  sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)");
-  sub->add_option("--delta", o->delta, "sampling period (default: the problem's)");
-  sub->add_option("--r", o->r, "DiA radius (default: the problem's)");
-  sub->add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)");
-  sub->add_option("--ebar", o->ebar, "measurement error drawn in the ball (default 0)");
-  sub->add_option("--qbar", o->qbar, "disturbance drawn in the ball (default 0)");
-  sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)");
-  sub->add_option("--S", o->S, "starting radius (default: the problem's)");
-  sub->add_option("--s", o->s, "target radius (default: the problem's)");
-  sub->add_option("--margin", o->margin, "Rc = Sstar + margin, as the main job's --margin (default ehat + qhat)");
-  sub->add_option("--seed", o->seed, "seed (default 1)");
+  sub->add_option("--samples", o->samples, "states (a third each: annulus, spheres, adversarial; default 1000)")
+      ->check(IntegerBetween(3, kMaxIntOption));
+  sub->add_option("--delta", o->delta, "sampling period (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--r", o->r, "DiA radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--alpha", o->alpha, "InfC parameter (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--ebar", o->ebar, "measurement error drawn in the ball (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--qbar", o->qbar, "disturbance drawn in the ball (default 0)")->check(NonNegativeNumber());
+  sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)")->check(PositiveNumber());
+  sub->add_option("--S", o->S, "starting radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--s", o->s, "target radius (default: the problem's)")->check(PositiveNumber());
+  sub->add_option("--margin", o->margin, "Rc = Sstar + margin, as the main job's --margin (default ehat + qhat)")
+      ->check(NonNegativeNumber());
+  sub->add_option("--seed", o->seed, "seed (default 1)")->check(UnsignedInteger());
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--constants", o->constants,
                   "auto | theory | certified | sampled (default auto: docs/theory.md 8 for e1-e5 at S = 1, "
                   "s = 0.4, else the main job's certified quantities, else sampled estimates; the last two "
                   "on the main job's balls)");
-  sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)");
+  sub->add_option("--budget-seconds", o->budget_seconds, "budget of the certified constants (default 10)")
+      ->check(PositiveNumber());
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no table and no progress; only the summary line");
