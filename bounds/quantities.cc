@@ -568,10 +568,9 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       if (!IsEmpty(Lz) && Lz.upper() <= tau_lo) proven_lo = std::max(proven_lo, NormOf(z).lower());
     };
     const double phase_end = Now() + sstar_share;
-    double search_end = phase_end;  // the radius search of a round leaves half its time to the proof
     std::optional<Vec> below;  // a point found with L <= tau (witness of a refuted shell)
     const auto shell_above = [&](double R) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, search_end - Now()), "Sstar");
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
       bo.threshold = tau;
       bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold shell
       const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
@@ -595,8 +594,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     // starts from its norm: a far part of the sublevel set), or with a failure.
     for (int round = 0; round < 16 && !enclosed && failure.empty(); ++round) {
       R_ok = kInf;
-      search_end = Now() + 0.5 * std::max(0.0, phase_end - Now());
-      for (double R = R_start; R <= 64.0 * R_start && Now() < search_end; R *= 1.25) {
+      for (double R = R_start; R <= 64.0 * R_start && Now() < phase_end; R *= 1.25) {
         if (shell_above(R)) {
           R_ok = R;
           break;
@@ -611,7 +609,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       // Guess and verify: the double estimate of the sublevel radius from the best point below tau,
       // raised by half the tolerance, is usually certified at once, which saves the many
       // bisection steps whose shells lie just above the true radius (the costly ones).
-      if (below && Now() < search_end) {
+      if (below && Now() < phase_end) {
         const Vec far = SublevelFarPoint(p, *below, tau, R_ok);
         const double guess = far.norm() * (1.0 + 0.5 * o.tol);
         if (guess > R_fail && guess < R_ok && shell_above(guess)) R_ok = guess;
@@ -620,7 +618,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         prove_in_sublevel(far, L_far);
         if (r_far > R_fail && r_far < R_ok && L_far.upper() <= tau) R_fail = r_far;
       }
-      while (R_ok - R_fail > o.tol * R_ok && Now() < search_end) {
+      while (R_ok - R_fail > o.tol * R_ok && Now() < phase_end) {
         const double mid = 0.5 * (R_fail + R_ok);
         if (shell_above(mid)) R_ok = mid;
         else R_fail = mid;
@@ -628,9 +626,13 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       // The shell is proven; now all of |x| >= R_ok + shell: the annulus out to R_outer, then the
       // exterior beyond it.
       const double far_inner = R_ok + Q.shell;
+      // The radius search above runs to the end of the phase; the proof of the annulus and the
+      // exterior gets what is left, at least a quarter of the phase's share (taken from the later
+      // phases; on E5 it needs about a tenth).
+      const double proof_end = std::max(phase_end, Now() + 0.25 * sstar_share);
       std::optional<Vec> beyond;
       if (far_inner < R_outer) {
-        BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
+        BnbOptions bo = SearchOptions(o, std::max(1e-3, proof_end - Now()), "Sstar");
         bo.threshold = tau;
         bo.rel_tol = 0.1 * o.tol;
         const BnbResult r = Minimize(Lobj, Region::Annulus(n, far_inner, R_outer), bo);
@@ -645,7 +647,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       if (!beyond && failure.empty()) {
         const double R_ext = std::max(R_outer, far_inner);
         const ExteriorCheck ext = SublevelSetMissesExterior(
-            p, R_ext, tau, std::min(o.max_boxes, kSstarExteriorMaxBoxes), std::max(1e-3, phase_end - Now()));
+            p, R_ext, tau, std::min(o.max_boxes, kSstarExteriorMaxBoxes), std::max(1e-3, proof_end - Now()));
         Q.Sstar.boxes += ext.boxes;
         if (ext.proven) enclosed = true;
         else if (ext.point) beyond = ext.point;
