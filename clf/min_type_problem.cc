@@ -12,6 +12,17 @@ using bounds::Vec;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// l wrapped by the width of `inner` when `periodic`, then clamped to `inner`.
+double WrapIntoRange(double l, const Interval& inner, bool periodic) {
+  const double a = inner.lower(), b = inner.upper();
+  if (l >= a && l <= b) return l;
+  if (periodic && b > a && std::isfinite(l)) {
+    const double p = b - a;
+    l = a + std::fmod(std::fmod(l - a, p) + p, p);
+  }
+  return std::clamp(l, a, b);
+}
 }  // namespace
 
 double MinTypeProblem::EvalDGDLambda(const Vec& x, double lambda) const {
@@ -23,19 +34,12 @@ Interval MinTypeProblem::EncloseDGDLambda(const IVec&, const Interval&) const {
   return Interval(-kInf, kInf);
 }
 
-double MinTypeProblem::InsideLambda(double l) const {
-  const Interval inner = lambda_inner_range();
-  const double a = inner.lower(), b = inner.upper();
-  if (lambda_periodic() && b > a && std::isfinite(l)) {
-    const double p = b - a;
-    l = a + std::fmod(std::fmod(l - a, p) + p, p);
-  }
-  return std::clamp(l, a, b);
-}
-
 std::pair<double, double> MinTypeProblem::RefineBasin(const Vec& x, double a, double m,
                                                       double b) const {
-  const auto G = [&](double l) { return EvalG(x, InsideLambda(l)); };
+  const Interval inner = lambda_inner_range();
+  const bool periodic = lambda_periodic();
+  const auto inside = [&](double l) { return WrapIntoRange(l, inner, periodic); };
+  const auto G = [&](double l) { return EvalG(x, inside(l)); };
   // Golden section on [a, b] (G is unimodal there for a fine enough grid), keeping m as a start.
   const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
   double lo = a, hi = b;
@@ -58,8 +62,8 @@ std::pair<double, double> MinTypeProblem::RefineBasin(const Vec& x, double a, do
   // Newton polish on dG/dlambda = 0, accepted only when it stays in [a, b] and does not increase G.
   for (int it = 0; it < 3; ++it) {
     const double h = 1e-5 * (1.0 + std::abs(best));
-    const double d1 = EvalDGDLambda(x, InsideLambda(best));
-    const double d2 = (EvalDGDLambda(x, InsideLambda(best + h)) - EvalDGDLambda(x, InsideLambda(best - h))) / (2.0 * h);
+    const double d1 = EvalDGDLambda(x, inside(best));
+    const double d2 = (EvalDGDLambda(x, inside(best + h)) - EvalDGDLambda(x, inside(best - h))) / (2.0 * h);
     if (!(d2 > 0.0)) break;
     const double next = best - d1 / d2;
     if (!(next >= a && next <= b)) break;
@@ -67,7 +71,7 @@ std::pair<double, double> MinTypeProblem::RefineBasin(const Vec& x, double a, do
     if (!(fn <= fbest)) break;
     best = next; fbest = fn;
   }
-  return {InsideLambda(best), fbest};
+  return {inside(best), fbest};
 }
 
 bounds::ClfPoint MinTypeProblem::EvalL(const Vec& x) const {

@@ -98,13 +98,11 @@ class MinTypeProblem : public bounds::Problem {
 
  protected:
   /// Refines a candidate basin [a, b] of G(x; .) around m (golden section, then Newton polish on
-  /// dG/dlambda when it stays inside [a, b]); returns (lambda, G) with lambda = InsideLambda(.) of
-  /// the refined point. [a, b] may reach past lambda_inner_range() for a periodic G (a basin
-  /// across the wrap point); G is only ever evaluated at InsideLambda of a point.
+  /// dG/dlambda when it stays inside [a, b]); returns (lambda, G). [a, b] may reach past
+  /// lambda_inner_range() for a periodic G (a basin across the wrap point): G is evaluated, and
+  /// lambda reported, only at points of lambda_inner_range() (each point wrapped by its width when
+  /// lambda_periodic(), then clamped to it).
   std::pair<double, double> RefineBasin(const bounds::Vec& x, double a, double m, double b) const;
-  /// The point of lambda_inner_range() that stands for l in double evaluations: l wrapped by the
-  /// inner range's width when lambda_periodic(), then clamped to the inner range.
-  double InsideLambda(double l) const;
 
  private:
   MinTypeOptions options_;

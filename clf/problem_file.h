@@ -31,7 +31,9 @@ namespace fbv::clf {
 ///
 /// The result is a complete bounds::Problem: f over double and intervals, JacobianFx through
 /// forward-mode duals, InputMatrix when f is affine in u (detected structurally), and L with its
-/// Clarke-gradient enclosures (min-type CLFs through clf::MinTypeProblem). Positive
+/// Clarke-gradient enclosures (min-type CLFs through clf::MinTypeProblem; a range end that is not a
+/// double, such as 0.1 or 2*pi, is enclosed outward for lower bounds of the minimum and inward for
+/// its upper bounds and double values, docs/theory.md 2.3). Positive
 /// definiteness is checked on load: L(0) = 0 (rigorously: 0 lies in the enclosure of L at the
 /// point 0) and L > 0 at 400+ sampled nonzero states of the ball of radius S.
 std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path);
