@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "bounds/certify.h"
@@ -29,7 +30,8 @@ struct VerifyCliOptions {
   std::string problem = "endi";
   int samples = 1000;
   double delta = 0, r = 0, alpha = 0, ebar = 0, qbar = 0, S = 0, s = 0, chi = -1;
-  double margin = -1;  ///< < 0: the main job's default ehat + qhat
+  double margin = 0;          ///< used only when margin_given (else the main job's ehat + qhat)
+  bool margin_given = false;
   std::uint64_t seed = 1;
   std::string solver = "structured";
   std::string constants = "auto";
@@ -87,20 +89,25 @@ int RunVerify(const VerifyCliOptions& o) {
   bounds::Progress progress({.quiet = o.quiet});
   if (o.constants != "auto" && o.constants != "theory" && o.constants != "certified" && o.constants != "sampled")
     throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
-  if (!(o.margin < 0 || std::isfinite(o.margin)))
+  if (o.margin_given && !(std::isfinite(o.margin) && o.margin >= 0))
     throw bounds::UsageError("--margin must be a finite number >= 0");
   bounds::CertifyOptions main_job;
   main_job.method = verify::MethodName(lo.method);
   if (o.S > 0) main_job.S = bounds::Interval(o.S);
   if (o.s > 0) main_job.s = bounds::Interval(o.s);
-  if (o.margin >= 0) main_job.margin = o.margin;
+  if (o.margin_given) main_job.margin = o.margin;
   main_job.budget_seconds = o.budget_seconds;
   main_job.progress = &progress;
-  const bounds::QuantityOptions qo = bounds::MainJobQuantityOptions(*problem, main_job);
+  bounds::QuantityOptions qo;
+  try {
+    qo = bounds::MainJobQuantityOptions(*problem, main_job);
+  } catch (const std::invalid_argument& e) {
+    throw bounds::UsageError(std::string("verify: ") + e.what());
+  }
   const double ehat = qo.ehat.lower(), qhat = qo.qhat.lower();
   const double main_margin = qo.margin ? *qo.margin : (qo.ehat + qo.qhat).upper();
   // The closed forms are for S = 1, s = 0.4 (docs/theory.md 8): another S or s is not theirs.
-  const bool theory_radii = (o.S <= 0 || o.S == 1.0) && (o.s <= 0 || o.s == 0.4) && o.margin < 0;
+  const bool theory_radii = (o.S <= 0 || o.S == 1.0) && (o.s <= 0 || o.s == 0.4) && !o.margin_given;
   std::optional<verify::LemmaConstants> k;
   if ((o.constants == "auto" && theory_radii) || o.constants == "theory") {
     k = verify::TheoryExampleConstantsAtFixedPoint(problem->name(), lo.method, lo.controller.delta, o.ebar,
@@ -185,7 +192,8 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--chi", o->chi, "Thm 2 chi (default: the corrected bound)");
   sub->add_option("--S", o->S, "starting radius (default: the problem's)");
   sub->add_option("--s", o->s, "target radius (default: the problem's)");
-  sub->add_option("--margin", o->margin, "Rc = Sstar + margin, as the main job's --margin (default ehat + qhat)");
+  sub->add_option("--margin", o->margin, "Rc = Sstar + margin, as the main job's --margin (default ehat + qhat)")
+      ->each([o](const std::string&) { o->margin_given = true; });
   sub->add_option("--seed", o->seed, "seed (default 1)");
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--constants", o->constants,
