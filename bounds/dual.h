@@ -292,8 +292,9 @@ Dual<T, N> pow(const Dual<T, N>& x, int n) {
   using std::pow;
   if (n == 0) return dual_detail::Scaled(T(1.0), T(0.0), x);
   if constexpr (kIsInterval<T>) {
-    return dual_detail::Scaled(T(boost::numeric::pow(x.v, n)),
-                               T(T(static_cast<double>(n)) * boost::numeric::pow(x.v, n - 1)), x);
+    // bounds/interval.h's pow: x^0 = [1, 1] (the derivative of x^1 on [0, 0] included), empty for
+    // n < 0 when 0 may be in x.
+    return dual_detail::Scaled(T(detail::pow(x.v, n)), T(T(static_cast<double>(n)) * detail::pow(x.v, n - 1)), x);
   } else {
     return dual_detail::Scaled(T(pow(x.v, n)), T(n * pow(x.v, n - 1)), x);
   }

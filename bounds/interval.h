@@ -26,7 +26,9 @@
 ///  - sqrt and log restrict to their domain: sqrt([-1, 4]) = [0, 2], log([0, 1]) = [-inf, 0],
 ///    empty when the whole interval is outside (lower end -inf for log, so never certified);
 ///  - tan over an interval that reaches a pole within rounding is the whole line [-inf, inf];
-///  - overflow gives infinite ends (exp(1000) = [DBL_MAX-ish, inf]);
+///  - overflow gives infinite ends (exp(1000) = [DBL_MAX-ish, inf]), and only overflow: where the
+///    true value is at most DBL_MAX (exp(x) for x <= 709.78271289338397, cosh and sinh for
+///    |x| <= 710.47586007394386) the outward widening stops at DBL_MAX;
 ///  - an interval with an infinite end is a set of reals only when the other end is finite or
 ///    opposite: [inf, inf] is none, yet cos([inf, inf]) = [-1, 1]. Reject non-finite inputs at
 ///    parse time (bounds/float_io.h ParseEnclosure never returns such a point).
@@ -84,8 +86,21 @@ struct RoundedMath : boost::numeric::interval_lib::rounded_arith_opp<double> {
   static constexpr double kPiHalfUp = 1.5707963267948968;  // next double above pi/2
   static constexpr double kPiUp = 3.1415926535897936;       // next double above pi
 
+  static constexpr double kMax = std::numeric_limits<double>::max();
+  /// The largest double below log(DBL_MAX) = 709.78271289338399684...: exp(x) < DBL_MAX for every
+  /// x <= kExpFiniteMax and exp(x) > DBL_MAX above it (checked with MPFR at 300 bits).
+  static constexpr double kExpFiniteMax = 0x1.62e42fefa39efp+9;
+  /// The largest double below acosh(DBL_MAX) = 710.47586007394394215...: cosh(x) < DBL_MAX and
+  /// |sinh(x)| < DBL_MAX for every |x| <= kCoshFiniteMax, cosh(x) > DBL_MAX beyond (MPFR, 300 bits).
+  static constexpr double kCoshFiniteMax = 0x1.633ce8fb9f87dp+9;
+  /// An upper end that widening pushed past DBL_MAX although the true value is known to be at most
+  /// DBL_MAX (`finite`): DBL_MAX bounds it too, and is finite (exp(709.78) is not [.., inf]).
+  static double CapAtMax(double up, bool finite) { return finite && up > kMax ? kMax : up; }
+
   double exp_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::exp(a); }, x)), 0.0, kInf); }
-  double exp_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::exp(a); }, x)), 0.0, kInf); }
+  double exp_up(double x) {
+    return CapAtMax(Clamp(WidenUp(Nearest([](double a) { return std::exp(a); }, x)), 0.0, kInf), x <= kExpFiniteMax);
+  }
   double log_down(double x) { return WidenDown(Nearest([](double a) { return std::log(a); }, x)); }
   double log_up(double x) { return WidenUp(Nearest([](double a) { return std::log(a); }, x)); }
   double cos_down(double x) { return Clamp(WidenDown(Nearest([](double a) { return std::cos(a); }, x)), -1.0, 1.0); }
@@ -100,10 +115,17 @@ struct RoundedMath : boost::numeric::interval_lib::rounded_arith_opp<double> {
   double acos_up(double x) { return Clamp(WidenUp(Nearest([](double a) { return std::acos(a); }, x)), 0.0, kPiUp); }
   double tanh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
   double tanh_up(double x) { return Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::tanh(a); }, x)), -1.0, 1.0); }
-  double sinh_down(double x) { return WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)); }
-  double sinh_up(double x) { return WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)); }
+  double sinh_down(double x) {
+    return -CapAtMax(-WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)), x >= -kCoshFiniteMax);
+  }
+  double sinh_up(double x) {
+    return CapAtMax(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::sinh(a); }, x)), x <= kCoshFiniteMax);
+  }
   double cosh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf); }
-  double cosh_up(double x) { return Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf); }
+  double cosh_up(double x) {
+    return CapAtMax(Clamp(WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::cosh(a); }, x)), 1.0, kInf),
+                    std::abs(x) <= kCoshFiniteMax);
+  }
   double asinh_down(double x) { return WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::asinh(a); }, x)); }
   double asinh_up(double x) { return WidenUp<kHyperbolicUlps>(Nearest([](double a) { return std::asinh(a); }, x)); }
   double acosh_down(double x) { return Clamp(WidenDown<kHyperbolicUlps>(Nearest([](double a) { return std::acosh(a); }, x)), 0.0, kInf); }

@@ -154,7 +154,7 @@ T Pow(const T& x, int n) {
   } else if constexpr (std::is_same_v<T, bounds::Interval> ||
                        std::is_same_v<T, bounds::FastInterval>) {
     if (n == 2) return boost::numeric::square(x);
-    return boost::numeric::pow(x, n);
+    return bounds::detail::pow(x, n);  // x^0 = [1, 1], empty when n < 0 and 0 may be in x (bounds/interval.h)
   } else {
     using std::pow;
     if (n == 2) return Square(x);  // the dual numbers of bounds/dual.h (tight value enclosure)

@@ -278,6 +278,54 @@ TEST(IntervalTest, OverflowIsUnbounded) {
   EXPECT_FALSE(CertainlyPositive(big));
 }
 
+TEST(IntervalTest, NearOverflowTheEnclosureIsFiniteWhereTheValueIs) {
+  // Issue 11: exp(709.78) = 1.7928e308 < DBL_MAX, but widening by 2 ulps made the upper end inf.
+  // Reference: MPFR at 200 bits; thresholds log(DBL_MAX) = 709.7827128933839968 and
+  // acosh(DBL_MAX) = 710.4758600739439421.
+  using std::exp, std::sinh, std::cosh;
+  const double kLogMax = 0x1.62e42fefa39efp+9;   // largest double below log(DBL_MAX)
+  const double kAcoshMax = 0x1.633ce8fb9f87dp+9; // largest double below acosh(DBL_MAX)
+  for (double x : {709.0, 709.78, 709.782, kLogMax}) {
+    const Interval e = exp(Interval(x));
+    EXPECT_TRUE(IsFinite(e)) << x;
+    EXPECT_TRUE(MpfrInside(mpfr_exp, x, e.lower(), e.upper())) << x;
+  }
+  for (double x : {710.0, 710.4, 710.47, kAcoshMax, -710.0, -kAcoshMax}) {
+    const Interval c = cosh(Interval(x)), s = sinh(Interval(x));
+    EXPECT_TRUE(IsFinite(c)) << x;
+    EXPECT_TRUE(IsFinite(s)) << x;
+    EXPECT_TRUE(MpfrInside(mpfr_cosh, x, c.lower(), c.upper())) << x;
+    EXPECT_TRUE(MpfrInside(mpfr_sinh, x, s.lower(), s.upper())) << x;
+  }
+  // One double further the true value exceeds DBL_MAX: the upper end must be inf.
+  EXPECT_EQ(exp(Interval(std::nextafter(kLogMax, kInf))).upper(), kInf);
+  EXPECT_EQ(cosh(Interval(std::nextafter(kAcoshMax, kInf))).upper(), kInf);
+  EXPECT_EQ(sinh(Interval(std::nextafter(kAcoshMax, kInf))).upper(), kInf);
+  EXPECT_EQ(sinh(Interval(-std::nextafter(kAcoshMax, kInf))).lower(), -kInf);
+  EXPECT_TRUE(MpfrInside(mpfr_exp, std::nextafter(kLogMax, kInf), exp(Interval(std::nextafter(kLogMax, kInf))).lower(), kInf));
+  // The other ends of the class: underflow, log near 0, sqrt(0), tan at pi/2, atanh near 1.
+  using std::log, std::sqrt, std::tan, std::atanh, std::acosh;
+  for (double x : {-745.0, -744.4, -708.4, -1000.0}) {
+    const Interval e = exp(Interval(x));
+    EXPECT_GE(e.lower(), 0.0) << x;
+    EXPECT_TRUE(MpfrInside(mpfr_exp, x, e.lower(), e.upper())) << x;
+  }
+  for (double x : {std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::min(), 1e-300}) {
+    const Interval l = log(Interval(x));
+    EXPECT_TRUE(IsFinite(l)) << x;
+    EXPECT_TRUE(MpfrInside(mpfr_log, x, l.lower(), l.upper())) << x;
+  }
+  EXPECT_EQ(sqrt(Interval(0.0)).lower(), 0.0);
+  EXPECT_EQ(sqrt(Interval(0.0)).upper(), 0.0);
+  const double half_pi = 1.5707963267948966;
+  const Interval t = tan(Interval(half_pi));
+  EXPECT_TRUE(MpfrInside(mpfr_tan, half_pi, t.lower(), t.upper()));
+  const double near_one = std::nextafter(1.0, 0.0);
+  const Interval a = atanh(Interval(near_one));
+  EXPECT_TRUE(MpfrInside(mpfr_atanh, near_one, a.lower(), a.upper()));
+  EXPECT_EQ(acosh(Interval(1.0)).lower(), 0.0);
+}
+
 TEST(IntervalTest, ExactEnclosesTheRational) {
   const Interval tenth = Exact(1, 10);
   Mpfr t(kBits);

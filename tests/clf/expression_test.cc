@@ -232,6 +232,60 @@ TEST(ExpressionTest, DualGradientsMatchCentralDifferences) {
   }
 }
 
+TEST(ExpressionTest, PowerZeroIsOneOnEveryBox) {
+  // Issue 11: [0, 0]^0 was empty (Boost's pow), so the valid CLF x^2 + x^0 - 1 was rejected.
+  const Compiled c("x1^0 + x2^1");
+  for (const Interval x : {Interval(0.0), Interval(-1.0, 1.0), Interval(0.0, 2.0), Interval(-3.0, -2.0)}) {
+    const Interval v = c.Over(x, Interval(0.0), Interval(0.0));
+    EXPECT_EQ(v.lower(), 1.0) << x.lower() << " " << x.upper();
+    EXPECT_EQ(v.upper(), 1.0) << x.lower() << " " << x.upper();
+    const Interval vf = [&] {
+      bounds::UpwardScope up;
+      const std::vector<bounds::FastInterval> in{bounds::ToFast(x), bounds::FastInterval(0.0), bounds::FastInterval(0.0)};
+      return bounds::ToInterval(c.p.Eval(in)[0]);
+    }();
+    EXPECT_EQ(vf.lower(), 1.0);
+    EXPECT_EQ(vf.upper(), 1.0);
+  }
+  // Gradients: d/dx x^0 = 0 and d/dx x^1 = 1 also at x = 0 (x^1's derivative uses x^0).
+  using DI = bounds::Dual<Interval, bounds::kDynamic>;
+  const std::vector<DI> at0{DI::Variable(Interval(0.0), 0, 3), DI::Variable(Interval(0.0), 1, 3), DI(Interval(0.0))};
+  const DI g = c.p.Eval(at0)[0];
+  EXPECT_EQ(g.v.lower(), 1.0);
+  EXPECT_EQ(g.v.upper(), 1.0);
+  EXPECT_EQ(g.d[0].lower(), 0.0);
+  EXPECT_EQ(g.d[0].upper(), 0.0);
+  EXPECT_EQ(g.d[1].lower(), 1.0);
+  EXPECT_EQ(g.d[1].upper(), 1.0);
+  EXPECT_EQ(Compiled("x1^0").At(0, 0, 0), 1.0);
+}
+
+TEST(ExpressionTest, NegativePowersAreEmptyWhereZeroMayBeInTheBase) {
+  // bounds/interval.h: pow(x, -n) is empty when 0 may be in x. Boost's pow gave [1, inf] for
+  // [0, 1]^-1, so min(x1^-1, 5) was [1, 5] on a box where x1^-1 is undefined at 0.
+  EXPECT_TRUE(bounds::IsEmpty(Compiled("min(x1^-1, 5)").Over(Interval(0.0, 1.0), Interval(0.0), Interval(0.0))));
+  EXPECT_TRUE(bounds::IsEmpty(Compiled("x1^-2").Over(Interval(-1.0, 1.0), Interval(0.0), Interval(0.0))));
+  const Interval v = Compiled("x1^-2").Over(Interval(1.0, 2.0), Interval(0.0), Interval(0.0));
+  EXPECT_EQ(v.lower(), 0.25);
+  EXPECT_EQ(v.upper(), 1.0);
+  using DI = bounds::Dual<Interval, bounds::kDynamic>;
+  const DI g = Compiled("x1^-1").p.Eval(std::vector<DI>{DI::Variable(Interval(-1.0, 1.0), 0, 3), DI(Interval(0.0)), DI(Interval(0.0))})[0];
+  EXPECT_TRUE(bounds::IsEmpty(g.v));
+}
+
+TEST(ExpressionTest, ExpNearOverflowIsFinite) {
+  // Issue 11: exp(709.78) < DBL_MAX was rejected as "not finite" (widening pushed the upper end to
+  // inf). exp(709.78) = 1.79282e308 < DBL_MAX = 1.79769e308.
+  const Compiled c("exp(709.78) * 0 + x1");
+  EXPECT_EQ(c.At(1, 0, 0), 1.0);
+  const Interval e = Compiled("exp(x1)").Over(Interval(709.78), Interval(0.0), Interval(0.0));
+  EXPECT_TRUE(bounds::IsFinite(e));
+  // mpmath (dps 40): exp(mpf(709.78)); 709.78 is the double nearest 709.78, as the parser gives it.
+  EXPECT_TRUE(MpfrContains("1.792822794394515620908412539348977108989e308", e.lower(), e.upper()));
+  // Beyond log(DBL_MAX) the value is not a double: still rejected.
+  ExpectError("exp(709.79)", 0, "undefined or not finite");
+}
+
 TEST(ExpressionTest, KinksGiveClarkeHullsOverIntervals) {
   using DI = bounds::Dual<Interval, bounds::kDynamic>;
   const Compiled c("abs(x1) + max(x2, u)");
