@@ -1,14 +1,17 @@
 #include "clf/problem_file.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <type_traits>
@@ -19,6 +22,7 @@
 #include "clf/expression.h"
 #include "clf/min_type_problem.h"
 #include "clf/pwa_clf.h"
+#include "clf/source_text.h"
 
 namespace fbv::clf {
 
@@ -35,8 +39,15 @@ using bounds::FastInterval;
 /// Reads YAML nodes of one file and reports errors at their marks.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  explicit Reader(std::string file, LoadLimits limits = {}) : file_(std::move(file)), limits_(limits) {}
   const std::string& file() const { return file_; }
+
+  /// Throws LoadBudgetExhausted when the loading deadline has passed; `step` names what was running.
+  void CheckDeadline(const char* step) const {
+    if (limits_.deadline && std::chrono::steady_clock::now() > *limits_.deadline)
+      throw LoadBudgetExhausted(file_ + ": time-limit: the budget ran out while loading the problem file (" + step +
+                                "); nothing was certified");
+  }
 
   SourceLocation At(const YAML::Node& node) const {
     const YAML::Mark m = node.Mark();
@@ -76,6 +87,25 @@ class Reader {
       Fail(kv.first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
     }
   }
+  /// A YAML boolean: a plain (unquoted) true/false of the YAML 1.2 core schema (true, True,
+  /// TRUE, false, False, FALSE); anything else (maybe, yes, 1, "true") is an error.
+  bool Bool(const YAML::Node& node, const std::string& what) const {
+    Scalar(node, what);
+    const std::string& v = node.Scalar();
+    if (node.Tag() == "?") {
+      if (v == "true" || v == "True" || v == "TRUE") return true;
+      if (v == "false" || v == "False" || v == "FALSE") return false;
+    }
+    Fail(node, what + " must be true or false, got " + (node.Tag() == "?" ? "'" : "the string '") + v + "'");
+  }
+  /// Rejects, in every mapping of the document below `node`, a key that is not a plain name
+  /// (a list or mapping used as a key) and a key given twice (YAML forbids it; yaml-cpp keeps
+  /// both and a lookup sees only the first, so the second would be silently ignored). Also
+  /// bounds the work on documents whose aliases expand to very many nodes.
+  void CheckKeys(const YAML::Node& node) const {
+    std::size_t visits = 0;
+    CheckKeys(node, 0, visits);
+  }
   /// The constant value of an expression node (a number or a constant expression of pi and the
   /// parameters).
   Constant ConstantOf(ExpressionCompiler& c, const YAML::Node& node, const std::string& what) const {
@@ -87,7 +117,34 @@ class Reader {
   }
 
  private:
+  /// At most this many nodes are visited (an alias counts each time it is used).
+  static constexpr std::size_t kMaxVisits = 100000;
+  /// Deeper nesting is rejected (a problem file nests 4 levels; an alias may even refer to itself).
+  static constexpr int kMaxDepth = 64;
+  void CheckKeys(const YAML::Node& node, int depth, std::size_t& visits) const {
+    if (++visits > kMaxVisits)
+      Fail(node, "the document has more than " + std::to_string(kMaxVisits) + " nodes (with its aliases expanded)");
+    if (depth > kMaxDepth)
+      Fail(node, "lists or mappings nested more than " + std::to_string(kMaxDepth) + " levels deep");
+    if (node.IsMap()) {
+      std::map<std::string, YAML::Node> seen;
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) Fail(kv.first, "a key must be a name, not a list or mapping");
+        const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first);
+        if (!fresh) {
+          const SourceLocation first = At(it->second);
+          Fail(kv.first, "duplicate key '" + kv.first.Scalar() + "' (first given at line " +
+                             std::to_string(first.line) + ", column " + std::to_string(first.col) + ")");
+        }
+        CheckKeys(kv.second, depth + 1, visits);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) CheckKeys(item, depth + 1, visits);
+    }
+  }
+
   std::string file_;
+  LoadLimits limits_;
 };
 
 std::string Join(const std::vector<std::string>& v, const std::string& sep) {
@@ -507,6 +564,7 @@ void CheckPositiveDefinite(const bounds::Problem& p, const Reader& r, const YAML
     samples.push_back(g * (std::max(radius, 1e-3 * S) / norm));
   }
   for (const Vec& x : samples) {
+    r.CheckDeadline("in the positive-definiteness check of the CLF");
     const double v = p.L(x);
     if (v > 0.0) continue;
     std::ostringstream s;
@@ -519,14 +577,17 @@ void CheckPositiveDefinite(const bounds::Problem& p, const Reader& r, const YAML
   }
 }
 
-std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string& path) {
-  const Reader r(path);
+std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string& path, const LoadLimits& limits) {
+  const Reader r(path, limits);
+  r.CheckDeadline("reading the YAML");
+  r.CheckKeys(root);
   if (!root.IsMap()) {
     if (!root || root.IsNull()) r.Fail("empty problem file");
     r.Fail(root, "a problem file must be a mapping (name:, state:, input:, ...)");
   }
   r.Keys(root, {"name", "description", "state", "input", "input_box", "parameters", "dynamics", "clf", "defaults"},
          "the problem file");
+  if (root["description"]) r.Scalar(root["description"], "description");
   const auto require = [&](const char* key) {
     const YAML::Node node = root[key];
     if (!node) r.Fail(root, std::string("missing key '") + key + "'");
@@ -597,8 +658,12 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     ExpressionCompiler fc;
     DeclareNames(fc, r, state, &input, sys, params);
     std::vector<ExpressionCompiler::NodeId> outs;
-    for (const auto& item : dyn) outs.push_back(fc.Parse(r.Scalar(item, "each component of dynamics").Scalar(), r.TextAt(item)));
+    for (const auto& item : dyn) {
+      outs.push_back(fc.Parse(r.Scalar(item, "each component of dynamics").Scalar(), r.TextAt(item)));
+      r.CheckDeadline("parsing the dynamics");
+    }
     sys.f = fc.Compile(outs);
+    r.CheckDeadline("compiling the dynamics");
     std::vector<bool> umask(sys.state.size() + sys.input.size(), false);
     for (std::size_t j = 0; j < sys.input.size(); ++j) umask[sys.state.size() + j] = true;
     const std::vector<int> deg = sys.f.DegreeIn(umask);
@@ -652,7 +717,9 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     if (mesh_path.is_relative()) mesh_path = std::filesystem::path(path).parent_path() / mesh_path;
     if (!std::ifstream(mesh_path).good())
       r.Fail(pwa, "cannot open the piecewise-affine mesh file '" + mesh_path.string() + "'");
+    r.CheckDeadline("before reading the mesh");
     PwaClf L = PwaClf::FromFile(mesh_path.string());
+    r.CheckDeadline("triangulating the mesh");
     if (L.dim() != sys.n())
       r.Fail(pwa, "the mesh has dimension " + std::to_string(L.dim()) + " but the state has " +
                       std::to_string(sys.n()) + " components");
@@ -694,6 +761,7 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
         const std::string lname = r.Scalar(kv.first, "a let name").Scalar();
         const auto id = lc.Parse(r.Scalar(kv.second, "let '" + lname + "'").Scalar(), r.TextAt(kv.second));
         lc.DefineAlias(lname, id, r.At(kv.first));
+        r.CheckDeadline("parsing clf.let");
         lets.push_back(lname + " = " + kv.second.Scalar());
       }
     }
@@ -703,11 +771,14 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
       late.assign(static_cast<std::size_t>(sys.n() + 1), false);
       late.back() = true;
     }
-    const Program prog = lc.Compile({lc.Parse(text, r.TextAt(expr))}, late);
+    const ExpressionCompiler::NodeId L_node = lc.Parse(text, r.TextAt(expr));
+    r.CheckDeadline("parsing the CLF");
+    const Program prog = lc.Compile({L_node}, late);
+    r.CheckDeadline("compiling the CLF");
     std::string clf_text = "L(x) = ";
     if (min_over) {
       // Periodic when lambda enters only through sin and cos and the range is one period 2 pi.
-      bool periodic = min_over["periodic"] ? min_over["periodic"].as<bool>(false) : false;
+      bool periodic = min_over["periodic"] ? r.Bool(min_over["periodic"], "clf.min_over.periodic") : false;
       if (!min_over["periodic"]) {
         const Interval width = hi.enclosure - lo.enclosure;
         const Interval two_pi = Interval(2.0) * bounds::Pi();
@@ -735,31 +806,37 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     }
   }
   CheckPositiveDefinite(*problem, r, clf);
+  r.CheckDeadline("after the positive-definiteness check of the CLF");
   return problem;
 }
 
 }  // namespace
 
-std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path) {
+std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path,
+                                                 const LoadLimits& limits) {
+  CheckUtf8(text, path);
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw bounds::InputError(path, e.mark.line + 1, e.mark.column + 1, "YAML nested too deeply (lists or mappings "
+                             "inside each other " + std::to_string(e.depth()) + " levels deep)");
   } catch (const YAML::ParserException& e) {
     throw bounds::InputError(path, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
   }
   try {
-    return Load(root, path);
+    return Load(root, path, limits);
   } catch (const YAML::Exception& e) {
     throw bounds::InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }
 }
 
-std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path) {
+std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path, const LoadLimits& limits) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw bounds::InputError(path, 0, 0, "cannot open the problem file");
   std::stringstream buf;
   buf << in.rdbuf();
-  return LoadProblemText(buf.str(), path);
+  return LoadProblemText(buf.str(), path, limits);
 }
 
 }  // namespace fbv::clf

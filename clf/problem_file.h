@@ -2,12 +2,30 @@
 /// @file
 /// Problem files (YAML): a system, its input box and a CLF given as expressions (issue 6).
 
+#include <chrono>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "bounds/problem.h"
 
 namespace fbv::clf {
+
+/// Limits on loading a problem file.
+struct LoadLimits {
+  /// Loading (YAML, expressions, the mesh, the positive-definiteness check) stops with
+  /// LoadBudgetExhausted once this instant has passed. None by default.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+/// Thrown when loading runs past LoadLimits::deadline. what() reads "FILE: time-limit: ..." and
+/// names the step that was running. No problem exists, so nothing can be certified; the main
+/// job reports INCONCLUSIVE (time-limit).
+class LoadBudgetExhausted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Loads and compiles the problem file at `path`. Throws bounds::InputError naming file, line and
 /// column for every defect (syntax, unknown names, dimensions, non-box input set, empty lambda
@@ -34,10 +52,12 @@ namespace fbv::clf {
 /// Clarke-gradient enclosures (min-type CLFs through clf::MinTypeProblem). Positive
 /// definiteness is checked on load: L(0) = 0 (rigorously: 0 lies in the enclosure of L at the
 /// point 0) and L > 0 at 400+ sampled nonzero states of the ball of radius S.
-std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path);
+/// The file must be UTF-8 text, and no mapping may repeat a key.
+std::unique_ptr<bounds::Problem> LoadProblemFile(const std::string& path, const LoadLimits& limits = {});
 
 /// As LoadProblemFile, from the text of a file; `path` names it in messages and locates files
 /// it references (piecewise_affine meshes).
-std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path);
+std::unique_ptr<bounds::Problem> LoadProblemText(const std::string& text, const std::string& path,
+                                                 const LoadLimits& limits = {});
 
 }  // namespace fbv::clf

@@ -17,6 +17,7 @@
 
 #include "bounds/errors.h"
 #include "clf/expression.h"
+#include "clf/source_text.h"
 
 namespace fbv::clf {
 
@@ -405,8 +406,12 @@ std::vector<IVec> PwaClf::EncloseGradients(const IVec& box) const {
 }
 
 PwaClf PwaClf::FromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) Fail(path, 0, 0, "cannot open the piecewise-affine mesh file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) Fail(path, 0, 0, "cannot open the piecewise-affine mesh file");
+  std::stringstream text;
+  text << file.rdbuf();
+  CheckUtf8(text.str(), path);
+  std::istringstream in(text.str());
   std::string line;
   int lineno = 0, n = 0;
   std::vector<Vec> vertices;

@@ -10,13 +10,13 @@ namespace fbv::clf {
 
 std::vector<std::string> BuiltinProblemNames() { return {"endi", "ni", "e1", "e2", "e3", "e4", "e5"}; }
 
-std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path) {
+std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path, const LoadLimits& limits) {
   const auto ends_with = [&](const std::string& suf) {
     return name_or_path.size() >= suf.size() &&
            name_or_path.compare(name_or_path.size() - suf.size(), suf.size(), suf) == 0;
   };
   if (ends_with(".yaml") || ends_with(".yml") || name_or_path.find('/') != std::string::npos)
-    return LoadProblemFile(name_or_path);
+    return LoadProblemFile(name_or_path, limits);
   if (name_or_path == "endi") return std::make_unique<EndiProblem>();
   if (name_or_path == "ni") return MakeNiProblem();
   if (name_or_path == "e1") return MakeE1Problem();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bounds/problem.h"
+#include "clf/problem_file.h"
 
 namespace fbv::clf {
 
@@ -15,7 +16,8 @@ namespace fbv::clf {
 std::vector<std::string> BuiltinProblemNames();
 
 /// The problem called `name_or_path`. Throws bounds::UsageError for an unknown name and
-/// bounds::InputError (file:line:col) for a bad problem file.
-std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path);
+/// bounds::InputError (file:line:col) for a bad problem file; `limits` apply to problem files
+/// (LoadBudgetExhausted when loading passes the deadline).
+std::unique_ptr<bounds::Problem> MakeProblem(const std::string& name_or_path, const LoadLimits& limits = {});
 
 }  // namespace fbv::clf

@@ -126,7 +126,21 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
 int RunCheck(const CheckOptions& o) {
   if (o.problem.empty()) throw bounds::UsageError("--problem is required");
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<bounds::Problem> p = clf::MakeProblem(o.problem);
+  // --budget-seconds (--find-S-budget-seconds with --find-S) covers loading the problem too.
+  const double total_budget = o.find_S ? o.find_S_budget_seconds : o.budget_seconds;
+  clf::LoadLimits limits;
+  if (std::isfinite(total_budget) && total_budget > 0.0)
+    limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(total_budget));
+  std::unique_ptr<bounds::Problem> p;
+  try {
+    p = clf::MakeProblem(o.problem, limits);
+  } catch (const clf::LoadBudgetExhausted& e) {
+    std::cerr << "bounds-check: " << e.what() << " (--budget-seconds " << total_budget << ")\n";
+    std::cout << "INCONCLUSIVE (time-limit: loading the problem)\n";
+    return kExitInconclusive;
+  }
+  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bounds::CertifyOptions co;
   co.method = o.method;
   co.S = ParseDecimal("S", o.S);
@@ -138,7 +152,11 @@ int RunCheck(const CheckOptions& o) {
   co.alpha = ParseDecimal("alpha", o.alpha);
   if (auto m = ParseDecimal("margin", o.margin)) co.margin = m->upper();
   co.tol = o.tol;
-  co.budget_seconds = o.budget_seconds;
+  // What loading used is taken from the budget (at least 1 ms is left, so that an exhausted
+  // budget ends the searches at once with time-limit).
+  // Invalid values pass unchanged to Validate below.
+  const bool budget_valid = std::isfinite(o.budget_seconds) && o.budget_seconds > 0.0;
+  co.budget_seconds = o.find_S || !budget_valid ? o.budget_seconds : std::max(1e-3, o.budget_seconds - load_seconds);
   co.parallel = !o.serial;
   if (auto msg = co.Validate()) throw bounds::UsageError(*msg);
   const bounds::ProblemDefaults def = p->defaults();

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -299,6 +300,132 @@ TEST(ProblemFileErrorTest, StructureErrors) {
   ExpectInputError(Edit(kPendulum, "  - x2\n", "  - [x2]\n"), 7, 5, "must be a single value");
   ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
                         "  piecewise_affine: no_such_mesh.txt"), 10, 21, "cannot open the piecewise-affine mesh");
+}
+
+TEST(ProblemFileErrorTest, DuplicateKeysAreRejectedAtEveryLevel) {
+  // Issue 11: a second `dynamics:` that makes the system uncontrollable was silently ignored.
+  ExpectInputError(kPendulum + std::string("dynamics: [x2, 0]\n"), 12, 1,
+                   "duplicate key 'dynamics' \\(first given at line 6, column 1\\)");
+  ExpectInputError(Edit(kPendulum, "clf:\n", "clf:\n  expression: x1^2 + x2^2\n"), 11, 3, "duplicate key 'expression'");
+  ExpectInputError(Edit(kPendulum, "{a: 0.5}", "{a: 0.5, a: 5}"), 5, 22, "duplicate key 'a'");
+  ExpectInputError(Edit(kPendulum, "delta: 0.1}", "delta: 0.1, delta: 1}"), 11, 40, "duplicate key 'delta'");
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: pendulum\n'name': other"), 2, 1, "duplicate key 'name'");
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: pendulum\nname: pendulum"), 2, 1, "duplicate key 'name'");
+  const std::string min_type = Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                                    "  min_over: {name: lam, range: [0, 1], range: [0, 2]}\n"
+                                    "  expression: x1^2 + x2^2 + lam");
+  ExpectInputError(min_type, 10, 40, "duplicate key 'range'");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  let: {q: x1^2, q: x2^2}\n  expression: q + x2^2"), 10, 18, "duplicate key 'q'");
+  // A list or mapping as a key.
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "? [a, b]\n: c"), 1, 3, "a key must be a name");
+}
+
+TEST(ProblemFileErrorTest, BooleansAreTrueOrFalse) {
+  const std::string with = "  min_over: {name: lam, range: [0, 2*pi], periodic: PERIODIC}\n"
+                           "  expression: x1^2 + x2^2 + (1 - cos(lam))";
+  const auto file = [&](const std::string& value) {
+    return Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2", Edit(with, "PERIODIC", value));
+  };
+  for (const char* bad : {"maybe", "yes", "on", "1", "\"true\"", "[true]", "y"})
+    ExpectInputError(file(bad), 10, 53, bad[0] == '[' ? "periodic must be a single value" : "periodic must be true or false");
+  EXPECT_NO_THROW(LoadProblemText(file("true"), "ok.yaml"));
+  EXPECT_NO_THROW(LoadProblemText(file("False"), "ok.yaml"));
+}
+
+TEST(ProblemFileErrorTest, KeysOfTheWrongType) {
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: [pendulum]"), 1, 7, "name must be a single value");
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: {a: b}"), 1, 7, "name must be a single value");
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "description: [a, b]"), 1, 14, "description must be a single value");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: x1"), 2, 8, "state must be a list");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: {x1: 1, x2: 2}"), 2, 8, "state must be a list");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: [1, 2]"), 2, 9, "'1' is not a valid name");
+  ExpectInputError(Edit(kPendulum, "state: [x1, x2]", "state: [x1, ~]"), 2, 13, "must be a single value");
+  ExpectInputError(Edit(kPendulum, "input: [u]", "input: [[u]]"), 3, 9, "must be a single value");
+  ExpectInputError(Edit(kPendulum, "{a: 0.5}", "[a, 0.5]"), 5, 13, "parameters must be a mapping");
+  ExpectInputError(Edit(kPendulum, "{a: 0.5}", "{a: [0.5]}"), 5, 17, "parameter 'a' must be a single value");
+  ExpectInputError(Edit(kPendulum, "dynamics:\n  - x2\n  - -a*sin(x1) + u", "dynamics: {x1: x2, x2: u}"), 6, 11,
+                   "dynamics must be a list");
+  ExpectInputError(Edit(kPendulum, "  - x2\n", "  - {x2: 1}\n"), 7, 5, "must be a single value");
+  ExpectInputError(Edit(kPendulum, "clf:\n  expression: x1^2 + x1*x2 + x2^2", "clf: x1^2 + x2^2"), 9, 6,
+                   "clf must be a mapping");
+  ExpectInputError(Edit(kPendulum, "expression: x1^2 + x1*x2 + x2^2", "expression: [x1^2, x2^2]"), 10, 15,
+                   "clf.expression must be a single value");
+  ExpectInputError(Edit(kPendulum, "defaults: {S: 1.0, s: 0.4, delta: 0.1}", "defaults: [1.0, 0.4]"), 11, 11,
+                   "defaults must be a mapping");
+  ExpectInputError(Edit(kPendulum, "S: 1.0", "S: [1.0]"), 11, 15, "defaults.S must be a single value");
+  ExpectInputError(Edit(kPendulum, "S: 1.0", "S: one"), 11, 15, "unknown name 'one'");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  min_over: [lam, 0, 1]\n  expression: x1^2 + x2^2 + lam"), 10, 13, "clf.min_over must be a mapping");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  min_over: {name: [lam], range: [0, 1]}\n  expression: x1^2 + x2^2 + lam"), 10, 20,
+                   "clf.min_over.name must be a single value");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  let: [q]\n  expression: x1^2 + x2^2"), 10, 8, "clf.let must be a mapping");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  piecewise_affine: [a.txt]"), 10, 21, "clf.piecewise_affine must be a single value");
+  // Unknown keys (rejected before this issue as well, kept as regressions).
+  ExpectInputError(kPendulum + std::string("extra: 1\n"), 12, 1, "unknown key 'extra' in the problem file");
+  ExpectInputError(Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                        "  min_over: {name: lam, range: [0, 1], step: 1}\n  expression: x1^2 + x2^2 + lam"), 10, 40,
+                   "unknown key 'step' in clf.min_over");
+}
+
+TEST(ProblemFileErrorTest, NonUtf8BytesAreRejectedWithLineAndColumn) {
+  // Issue 11: a Latin-1 byte in the name was accepted, the verdict printed, and the JSON writer
+  // then failed (exit 70, a 0-byte JSON file).
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: pend\xE9lum"), 1, 11, "byte 0xE9 is not valid UTF-8");
+  ExpectInputError(Edit(kPendulum, "x1^2 + x1*x2", "x1^2 + x1*x2 # \xFF"), 10, 30, "byte 0xFF is not valid UTF-8");
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: p\xC3\xA9ndule \xC0\xAF"), 1, 15, "byte 0xC0");  // overlong '/'
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: \xED\xA0\x80"), 1, 7, "byte 0xED");           // surrogate
+  ExpectInputError(Edit(kPendulum, "name: pendulum", "name: \xF4\x90\x80\x80"), 1, 7, "byte 0xF4");       // > U+10FFFF
+  ExpectInputError(kPendulum + std::string("# \xE2\x82"), 12, 3, "byte 0xE2");                             // truncated
+  ExpectInputError(Edit(kPendulum, "name: pendulum", std::string("name: pend\0lum", 14)), 1, 11, "NUL byte");
+  ExpectInputError(std::string("\xFF\xFEn\0a\0m\0e\0", 10), 1, 1, "byte 0xFF");                            // UTF-16
+  // Well-formed UTF-8 (2-, 3- and 4-byte sequences and a byte order mark) loads.
+  EXPECT_EQ(LoadProblemText(Edit(kPendulum, "name: pendulum", "name: p\xC3\xA9ndule \xE2\x88\x9A \xF0\x9F\x98\x80"), "ok.yaml")->name(),
+            "p\xC3\xA9ndule \xE2\x88\x9A \xF0\x9F\x98\x80");
+  EXPECT_NO_THROW(LoadProblemText("\xEF\xBB\xBF" + std::string(kPendulum), "ok.yaml"));
+}
+
+TEST(ProblemFileErrorTest, AliasesThatExpandToHugeDocumentsAreRejected) {
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int k = 1; k <= 8; ++k) {
+    const std::string p = "*a" + std::to_string(k - 1);
+    text += "a" + std::to_string(k) + ": &a" + std::to_string(k) + " [" + p + ", " + p + ", " + p + ", " + p + ", " +
+            p + ", " + p + ", " + p + ", " + p + ", " + p + ", " + p + "]\n";
+  }
+  ExpectInputError(text, 0, 0, "more than 100000 nodes");
+  // Nesting deeper than yaml-cpp's parser allows, and deeper than a problem file needs.
+  ExpectInputError(std::string(3000, '[') + std::string(3000, ']'), 1, 0, "YAML nested too deeply");
+  ExpectInputError(std::string(100, '[') + std::string(100, ']'), 0, 0, "nested more than 64 levels deep");
+  // An alias inside its own anchor: yaml-cpp builds a cyclic node graph.
+  ExpectInputError("state: &a [x1, *a]\n", 0, 0, "nested more than 64 levels deep");
+  ExpectInputError(Edit(kPendulum, "parameters: {a: 0.5}", "parameters: &p {a: 0.5, b: *p}"), 0, 0,
+                   "nested more than 64 levels deep");
+}
+
+TEST(ProblemFileLimitsTest, LoadingHonoursTheDeadline) {
+  // Issue 11: a 2,000-term min_over CLF took 32 s to load (the positive-definiteness check
+  // minimises G over lambda at 400+ states, 2,000 cosines per G) under --budget-seconds 1.
+  std::string G = "x1^2 + x2^2 + (1 - cos(lam))";
+  for (int k = 1; k <= 2000; ++k) G += " + " + std::to_string(k % 7 + 1) + "e-6*x1^2*cos(" + std::to_string(k) + "*x1 + lam)^2";
+  const std::string text = Edit(kPendulum, "  expression: x1^2 + x1*x2 + x2^2",
+                                "  min_over: {name: lam, range: [0, 2*pi]}\n  expression: " + G);
+  LoadLimits limits;
+  const auto t0 = std::chrono::steady_clock::now();
+  limits.deadline = t0 + std::chrono::milliseconds(300);
+  try {
+    LoadProblemText(text, "big.yaml", limits);
+    ADD_FAILURE() << "loaded within 0.3 s";
+  } catch (const LoadBudgetExhausted& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("^big.yaml: time-limit: .*positive-definiteness check"))) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // A deadline already passed stops before any work; no deadline loads as before.
+  limits.deadline = t0;
+  EXPECT_THROW(LoadProblemText(kPendulum, "p.yaml", limits), LoadBudgetExhausted);
+  EXPECT_NO_THROW(LoadProblemText(kPendulum, "p.yaml"));
 }
 
 TEST(ProblemFileErrorTest, MissingFile) {

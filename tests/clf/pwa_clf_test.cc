@@ -205,6 +205,18 @@ TEST(PwaClfTest, BadMeshFiles) {
   ExpectMeshError("dimension 2 # nothing else\n", 1, 0, "needs at least 3 vertices");
 }
 
+TEST(PwaClfTest, MeshFilesMustBeUtf8AndSayThingsOnce) {
+  // Issue 11: bytes that are not UTF-8 (in a comment too) and a repeated header are input errors.
+  ExpectMeshError("# L = |x| \xB2\ndimension 2\n0 0 0\n1 0 1\n0 1 1\n", 1, 11, "byte 0xB2 is not valid UTF-8");
+  ExpectMeshError("dimension 2\n0 0 0\n1 0\xA0" "1\n0 1 1\n", 3, 4, "byte 0xA0 is not valid UTF-8");
+  ExpectMeshError("dimension 2\n0 0 0\n1 0 1\n0 1 1\n\xEF\xBF", 5, 1, "byte 0xEF");
+  ExpectMeshError(std::string("dimension 2\n0 0 0\n1 0 1\n0 \0 1\n", 30), 4, 3, "NUL byte");
+  ExpectMeshError("dimension 2\n0 0 0\ndimension 2\n1 0 1\n0 1 1\n", 3, 1, "'dimension' is not a finite decimal");
+  ExpectMeshError("dimension 2\n0 0 0\n1 0 --1\n0 1 1\n", 3, 5, "'--1' is not a finite decimal");
+  ExpectMeshError("dimension 2.0\n", 1, 11, "dimension must be 2 or 3");
+  ExpectMeshError("dimension 2\n0 0 0\n1 0 true\n0 1 1\n", 3, 5, "'true' is not a finite decimal");
+}
+
 TEST(PwaClfTest, ExampleProblemIsACompleteProblem) {
   // examples/pwa2d.yaml: x' = -x/2 + u, L = the interpolant of |x|^2 on the grid of step 1/4.
   const auto p = LoadProblemFile(kExamples + "pwa2d.yaml");
