@@ -15,6 +15,7 @@
 #include "verify/controllers.h"
 #include "reports/html_format.h"
 #include "reports/html_sections.h"
+#include "reports/result_schema.h"
 
 namespace fbv::reports {
 
@@ -165,6 +166,16 @@ json ReadResultFile(const std::string& path) {
   if (!doc.contains("command") || !doc["command"].is_string()) {
     throw bounds::InputError(path + ": not a bounds-check result: the string key \"command\" "
                              "(certify, verify, simulate or reproduce) is missing");
+  }
+  const std::vector<SchemaViolation> violations = ValidateAgainstSchema(doc, ResultSchema());
+  if (!violations.empty()) {
+    std::string message = path + ": the result document does not follow docs/result_schema.json:";
+    constexpr std::size_t kShown = 8;
+    for (std::size_t i = 0; i < violations.size() && i < kShown; ++i)
+      message += "\n  at " + (violations[i].pointer.empty() ? std::string("/ (the document)") : violations[i].pointer) +
+                 ": " + violations[i].message;
+    if (violations.size() > kShown) message += "\n  (" + std::to_string(violations.size() - kShown) + " more)";
+    throw bounds::InputError(message);
   }
   return doc;
 }

@@ -69,6 +69,41 @@ TEST_F(ReportCommandTest, MissingFileAndNonResultExit65) {
   EXPECT_NE(run.err.find("\"command\""), std::string::npos) << run.err;
 }
 
+TEST_F(ReportCommandTest, CraftedDocumentsAreValidatedAgainstTheSchemaBeforeRendering) {
+  // Issue 11: a crafted result JSON was rendered as it came. Each edit breaks docs/result_schema.json.
+  const std::string fixture = std::string(FBV_SOURCE_DIR) + "/tests/reports/fixtures/certify_e1_certified.json";
+  std::ifstream in(fixture);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(good.find("\"verdict\": \"CERTIFIED\""), std::string::npos);
+  const auto edit = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto pos = t.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    if (pos != std::string::npos) t.replace(pos, from.size(), to);
+    return t;
+  };
+  const struct {
+    std::string text, pointer;
+  } cases[] = {
+      {edit("\"verdict\": \"CERTIFIED\"", "\"verdict\": \"CERTIFIED<script>\""), "at /verdict: "},
+      {edit("\"verdict\": \"CERTIFIED\"", "\"verdict\": 0"), "at /verdict: "},
+      {edit("\"schema_version\": 1", "\"schema_version\": [1]"), "at /schema_version: expected type"},
+      {edit("\"quantities\": {", "\"quantities_gone\": {"), "at / (the document): missing required key \"quantities\""},
+      {edit("\"provenance\": {", "\"provenance\": 7, \"unused\": {"), "at /provenance: expected type \"object\", got number"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    const fs::path bad = Write("crafted" + std::to_string(k) + ".json", c.text);
+    const fs::path out = dir_ / ("crafted" + std::to_string(k++) + ".html");
+    const CommandResult run = Report("'" + bad.string() + "' -o '" + out.string() + "'");
+    EXPECT_EQ(run.exit_code, 65) << run.err;
+    EXPECT_NE(run.err.find(bad.string() + ": the result document does not follow docs/result_schema.json"), std::string::npos)
+        << run.err;
+    EXPECT_NE(run.err.find(c.pointer), std::string::npos) << c.pointer << "\n" << run.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(ReportCommandTest, MissingArgumentIsAUsageError) {
   EXPECT_EQ(Report("").exit_code, 64);
 }

@@ -1,12 +1,14 @@
-// docs/result_schema.json: its version, and the fixture documents validated against it with a
-// small hand-written validator (the subset of JSON Schema the file uses: type, enum, const,
-// required, properties, additionalProperties, items, $ref to #/$defs, allOf, if/then).
+// docs/result_schema.json: its version, the copy compiled into the library, and the fixture
+// documents validated against it with reports/result_schema.h (the subset of JSON Schema the file
+// uses: type, enum, const, required, properties, additionalProperties, items, $ref to #/$defs,
+// allOf, if/then/else).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "reports/result_schema.h"
 #include "tests/reports/report_test_utilities.h"
 
 namespace fbv::reports {
@@ -14,74 +16,12 @@ namespace {
 
 using nlohmann::json;
 
-const json& Schema() {
-  static const json schema = json::parse(test::ReadText(std::string(FBV_SOURCE_DIR) + "/docs/result_schema.json"));
-  return schema;
-}
+const json& Schema() { return ResultSchema(); }
 
-bool HasType(const json& v, const std::string& type) {
-  if (type == "object") return v.is_object();
-  if (type == "array") return v.is_array();
-  if (type == "string") return v.is_string();
-  if (type == "number") return v.is_number();
-  if (type == "integer") return v.is_number_integer() || (v.is_number_float() && v.get<double>() == static_cast<long long>(v.get<double>()));
-  if (type == "boolean") return v.is_boolean();
-  if (type == "null") return v.is_null();
-  ADD_FAILURE() << "unknown type in the schema: " << type;
-  return false;
-}
-
-/// Appends "path: problem" for each violation of `schema` by `v`.
-void Validate(const json& v, const json& schema, const std::string& path, std::vector<std::string>& errors) {
-  if (!schema.is_object()) return;
-  if (schema.contains("$ref")) {
-    const std::string ref = schema["$ref"];
-    ASSERT_EQ(ref.rfind("#/$defs/", 0), 0u) << ref;
-    const json& target = Schema()["$defs"][ref.substr(8)];
-    ASSERT_FALSE(target.is_null()) << "dangling " << ref;
-    Validate(v, target, path, errors);
-  }
-  if (schema.contains("type")) {
-    const json& t = schema["type"];
-    bool ok = false;
-    for (const json& one : t.is_array() ? t : json::array({t})) ok |= HasType(v, one.get<std::string>());
-    if (!ok) errors.push_back(path + ": expected type " + t.dump() + ", got " + v.type_name());
-  }
-  if (schema.contains("enum")) {
-    bool ok = false;
-    for (const json& e : schema["enum"]) ok |= e == v;
-    if (!ok) errors.push_back(path + ": " + v.dump() + " not in " + schema["enum"].dump());
-  }
-  if (schema.contains("const") && schema["const"] != v) {
-    errors.push_back(path + ": expected " + schema["const"].dump());
-  }
-  if (v.is_object()) {
-    for (const json& r : schema.value("required", json::array())) {
-      if (!v.contains(r.get<std::string>())) errors.push_back(path + ": missing required key " + r.dump());
-    }
-    const json props = schema.value("properties", json::object());
-    for (auto it = v.begin(); it != v.end(); ++it) {
-      if (props.contains(it.key())) {
-        Validate(it.value(), props[it.key()], path + "/" + it.key(), errors);
-      } else if (schema.contains("additionalProperties")) {
-        Validate(it.value(), schema["additionalProperties"], path + "/" + it.key(), errors);
-      }
-    }
-  }
-  if (v.is_array() && schema.contains("items")) {
-    for (std::size_t i = 0; i < v.size(); ++i) Validate(v[i], schema["items"], path + "/" + std::to_string(i), errors);
-  }
-  for (const json& sub : schema.value("allOf", json::array())) Validate(v, sub, path, errors);
-  if (schema.contains("if")) {
-    std::vector<std::string> probe;
-    Validate(v, schema["if"], path, probe);
-    if (probe.empty() && schema.contains("then")) Validate(v, schema["then"], path, errors);
-  }
-}
-
+/// "pointer: problem" for each violation of the schema by `doc` (reports/result_schema.h).
 std::vector<std::string> Errors(const json& doc) {
   std::vector<std::string> errors;
-  Validate(doc, Schema(), "", errors);
+  for (const SchemaViolation& v : ValidateAgainstSchema(doc, Schema())) errors.push_back(v.pointer + ": " + v.message);
   return errors;
 }
 
@@ -97,6 +37,24 @@ TEST(ResultSchemaTest, HasAVersionAndDefinitionsForEveryCommand) {
     EXPECT_TRUE(Schema()["$defs"].contains(c)) << c;
   }
   EXPECT_EQ(Schema()["required"], json({"command", "schema_version"}));
+}
+
+TEST(ResultSchemaTest, TheCompiledInSchemaIsDocsResultSchemaJson) {
+  EXPECT_EQ(Schema(), json::parse(test::ReadText(std::string(FBV_SOURCE_DIR) + "/docs/result_schema.json")));
+}
+
+TEST(ResultSchemaTest, PointersAreEscapedAndElseBranchesApply) {
+  const json schema = json::parse(R"({"type": "object", "properties": {"a/b~c": {"type": "array", "items": {"type": "integer"}}},
+    "if": {"required": ["x"]}, "then": {"properties": {"x": {"const": 1}}}, "else": {"required": ["y"]}})");
+  const json doc = json::parse(R"({"a/b~c": [1, 2.5, "3"], "x": 2})");
+  std::vector<std::string> got;
+  for (const SchemaViolation& v : ValidateAgainstSchema(doc, schema)) got.push_back(v.pointer + ": " + v.message);
+  EXPECT_EQ(Join(got), "/a~1b~0c/1: expected type \"integer\", got number\n"
+                       "/a~1b~0c/2: expected type \"integer\", got string\n"
+                       "/x: expected 1, got 2\n");
+  EXPECT_EQ(ValidateAgainstSchema(json::object(), schema).size(), 1u);  // else: y is required
+  EXPECT_THROW(ValidateAgainstSchema(doc, json::parse(R"({"minimum": 0})")), std::logic_error);
+  EXPECT_THROW(ValidateAgainstSchema(doc, json::parse(R"({"$ref": "#/$defs/none"})")), std::logic_error);
 }
 
 TEST(ResultSchemaTest, EveryFixtureIsValid) {
