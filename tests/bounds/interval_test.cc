@@ -279,9 +279,11 @@ TEST(IntervalTest, OverflowIsUnbounded) {
 }
 
 TEST(IntervalTest, NearOverflowTheEnclosureIsFiniteWhereTheValueIs) {
-  // Issue 11: exp(709.78) = 1.7928e308 < DBL_MAX, but widening by 2 ulps made the upper end inf.
-  // Reference: MPFR at 200 bits; thresholds log(DBL_MAX) = 709.7827128933839968 and
-  // acosh(DBL_MAX) = 710.4758600739439421.
+  // Issue 11 asks that exp(709.78) = 1.7928e308 < DBL_MAX be finite. It already was at the base
+  // commit (glibc's exp at the largest double below log(DBL_MAX) is 214 ulps below DBL_MAX, cosh
+  // and sinh 708 ulps), so this pins the behaviour near overflow rather than a fixed bug; the cap
+  // at DBL_MAX in RoundedMath keeps it for any widening. Reference: MPFR at 200 bits; thresholds
+  // log(DBL_MAX) = 709.7827128933839968 and acosh(DBL_MAX) = 710.4758600739439421.
   using std::exp, std::sinh, std::cosh;
   const double kLogMax = 0x1.62e42fefa39efp+9;   // largest double below log(DBL_MAX)
   const double kAcoshMax = 0x1.633ce8fb9f87dp+9; // largest double below acosh(DBL_MAX)

@@ -274,8 +274,8 @@ TEST(ExpressionTest, NegativePowersAreEmptyWhereZeroMayBeInTheBase) {
 }
 
 TEST(ExpressionTest, ExpNearOverflowIsFinite) {
-  // Issue 11: exp(709.78) < DBL_MAX was rejected as "not finite" (widening pushed the upper end to
-  // inf). exp(709.78) = 1.79282e308 < DBL_MAX = 1.79769e308.
+  // Issue 11: exp(709.78) = 1.79282e308 < DBL_MAX = 1.79769e308 must be finite, as a folded
+  // constant and over a point (it was at the base commit too: a pinning test).
   const Compiled c("exp(709.78) * 0 + x1");
   EXPECT_EQ(c.At(1, 0, 0), 1.0);
   const Interval e = Compiled("exp(x1)").Over(Interval(709.78), Interval(0.0), Interval(0.0));

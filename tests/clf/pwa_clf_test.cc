@@ -211,7 +211,8 @@ TEST(PwaClfTest, MeshFilesMustBeUtf8AndSayThingsOnce) {
   ExpectMeshError("dimension 2\n0 0 0\n1 0\xA0" "1\n0 1 1\n", 3, 4, "byte 0xA0 is not valid UTF-8");
   ExpectMeshError("dimension 2\n0 0 0\n1 0 1\n0 1 1\n\xEF\xBF", 5, 1, "byte 0xEF");
   ExpectMeshError(std::string("dimension 2\n0 0 0\n1 0 1\n0 \0 1\n", 30), 4, 3, "NUL byte");
-  ExpectMeshError("dimension 2\n0 0 0\ndimension 2\n1 0 1\n0 1 1\n", 3, 1, "'dimension' is not a finite decimal");
+  ExpectMeshError("dimension 2\n0 0 0\ndimension 2\n1 0 1\n0 1 1\n", 3, 1, "expected 2 coordinates and a value");
+  ExpectMeshError("dimension 2\n0 0 0\ndimension 2 2\n1 0 1\n0 1 1\n", 3, 1, "'dimension' is not a finite decimal");
   ExpectMeshError("dimension 2\n0 0 0\n1 0 --1\n0 1 1\n", 3, 5, "'--1' is not a finite decimal");
   ExpectMeshError("dimension 2.0\n", 1, 11, "dimension must be 2 or 3");
   ExpectMeshError("dimension 2\n0 0 0\n1 0 true\n0 1 1\n", 3, 5, "'true' is not a finite decimal");
