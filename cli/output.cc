@@ -99,7 +99,7 @@ CLI::Validator NumberCheck(const std::string& description, std::function<bool(do
         if (!in_range(v)) return "must be " + description + ", got " + text;
         return "";
       },
-      "NUMBER " + description);
+      description);
 }
 
 }  // namespace
@@ -130,7 +130,7 @@ CLI::Validator IntegerBetween(long long lower, long long upper) {
         if (v < lower || v > upper) return "must be " + description + ", got " + text;
         return "";
       },
-      description);
+      "in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]");
 }
 
 CLI::Validator UnsignedInteger() {
@@ -144,7 +144,7 @@ CLI::Validator UnsignedInteger() {
         if (!digits || errno == ERANGE) return "expected " + description + ", got '" + text + "'";
         return "";
       },
-      "an integer >= 0");
+      ">= 0");
 }
 
 }  // namespace fbv::cli
