@@ -43,7 +43,8 @@ void CheckWritable(const std::string& option, const std::string& path, bool stdo
   const fs::file_status dir_status = fs::status(dir, ec);
   if (!fs::exists(dir_status)) fail("no such directory " + dir.string());
   if (!fs::is_directory(dir_status)) fail(dir.string() + " is not a directory");
-  if (access(dir.c_str(), W_OK | X_OK) != 0) fail("directory " + dir.string() + ": " + std::strerror(errno));
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    fail("directory " + dir.string() + ": " + std::strerror(errno));
 }
 
 void CheckOutputPaths(const std::string& json_option, const std::string& json_path,
@@ -73,11 +74,13 @@ void CheckOutputPaths(const std::string& json_option, const std::string& json_pa
   for (std::size_t i = 0; i < files.size(); ++i)
     for (std::size_t j = i + 1; j < files.size(); ++j)
       if (same(files[i].second, files[j].second))
-        throw bounds::UsageError(files[j].first + ": " + files[j].second + " is also " + files[i].first +
-                                 "; one would overwrite the other");
+        throw bounds::UsageError(files[j].first + ": " + files[j].second + " is also " +
+                                 files[i].first + "; one would overwrite the other");
 }
 
-std::ostream& TextStream(const std::string& json_path) { return json_path == "-" ? std::cerr : std::cout; }
+std::ostream& TextStream(const std::string& json_path) {
+  return json_path == "-" ? std::cerr : std::cout;
+}
 
 namespace {
 
@@ -95,7 +98,8 @@ CLI::Validator NumberCheck(const std::string& description, std::function<bool(do
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         const double v = ParseFinite(text);
-        if (std::isnan(v)) return "expected a finite number " + description + ", got '" + text + "'";
+        if (std::isnan(v))
+          return "expected a finite number " + description + ", got '" + text + "'";
         if (!in_range(v)) return "must be " + description + ", got " + text;
         return "";
       },
@@ -119,11 +123,13 @@ CLI::Validator NumberBetween(double lower, double upper) {
 }
 
 CLI::Validator IntegerBetween(long long lower, long long upper) {
-  const std::string description = "an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+  const std::string description =
+      "an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         const std::size_t sign = text.rfind('-', 0) == 0 ? 1 : 0;
-        const bool digits = text.size() > sign && text.find_first_not_of("0123456789", sign) == std::string::npos;
+        const bool digits =
+            text.size() > sign && text.find_first_not_of("0123456789", sign) == std::string::npos;
         errno = 0;
         const long long v = digits ? std::strtoll(text.c_str(), nullptr, 10) : 0;
         if (!digits || errno == ERANGE) return "expected " + description + ", got '" + text + "'";
@@ -138,7 +144,8 @@ CLI::Validator UnsignedInteger() {
       "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        const bool digits =
+            !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
         errno = 0;
         if (digits) std::strtoull(text.c_str(), nullptr, 10);
         if (!digits || errno == ERANGE) return "expected " + description + ", got '" + text + "'";

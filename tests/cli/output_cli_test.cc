@@ -45,8 +45,8 @@ class OutputCliTest : public ::testing::Test {
   /// Runs in dir_/work (so that a file "-" would land there); stdout and stderr apart.
   CommandRun Run(const std::string& args) {
     const fs::path out = dir_ / "out.txt", err = dir_ / "err.txt";
-    const std::string cmd = "cd '" + (dir_ / "work").string() + "' && '" + kBinary + "' " + args + " > '" +
-                            out.string() + "' 2> '" + err.string() + "' < /dev/null";
+    const std::string cmd = "cd '" + (dir_ / "work").string() + "' && '" + kBinary + "' " + args +
+                            " > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(out), ReadFile(err)};
   }
@@ -76,12 +76,14 @@ TEST_F(OutputCliTest, UnwritableJsonOrReportExits73BeforeTheComputation) {
   for (const CommandCase& c : kCommands) {
     for (const auto& [option, path] :
          std::vector<std::pair<std::string, fs::path>>{{"--json", missing / "r.json"},
-                                                      {"--json", dir_},
-                                                      {"--report", missing / "r.html"},
-                                                      {"--report", dir_ / "x.html"}}) {
+                                                       {"--json", dir_},
+                                                       {"--report", missing / "r.html"},
+                                                       {"--report", dir_ / "x.html"}}) {
       const CommandRun r = Run(c.args + " " + option + " " + Quoted(path));
-      EXPECT_EQ(r.exit_code, 73) << c.name << " " << option << " " << path << ": " << r.out << r.err;
-      const std::string named = path.filename() == "x.html" ? (dir_ / "x.md").string() : path.string();
+      EXPECT_EQ(r.exit_code, 73) << c.name << " " << option << " " << path << ": " << r.out
+                                 << r.err;
+      const std::string named =
+          path.filename() == "x.html" ? (dir_ / "x.md").string() : path.string();
       EXPECT_NE(r.err.find("cannot create " + named), std::string::npos) << c.name << ": " << r.err;
       EXPECT_NE(r.err.find(option), std::string::npos) << c.name << ": " << r.err;
       // Found before the computation: nothing was computed or printed.
@@ -90,8 +92,10 @@ TEST_F(OutputCliTest, UnwritableJsonOrReportExits73BeforeTheComputation) {
   }
   const CommandRun e = Run("eval --problem e1 --x 0.5 --json " + Quoted(missing / "e.json"));
   EXPECT_EQ(e.exit_code, 73) << e.err;
-  EXPECT_NE(e.err.find("cannot create " + (missing / "e.json").string()), std::string::npos) << e.err;
-  const std::string fixture = std::string(FBV_SOURCE_DIR) + "/tests/reports/fixtures/certify_e1_certified.json";
+  EXPECT_NE(e.err.find("cannot create " + (missing / "e.json").string()), std::string::npos)
+      << e.err;
+  const std::string fixture =
+      std::string(FBV_SOURCE_DIR) + "/tests/reports/fixtures/certify_e1_certified.json";
   for (const fs::path& html : {missing / "r.html", dir_ / "x.html"}) {
     const CommandRun r = Run("report '" + fixture + "' -o " + Quoted(html));
     EXPECT_EQ(r.exit_code, 73) << html << ": " << r.err;
@@ -101,12 +105,14 @@ TEST_F(OutputCliTest, UnwritableJsonOrReportExits73BeforeTheComputation) {
 
 TEST_F(OutputCliTest, AnOutputThatWouldOverwriteAnotherIsAUsageError) {
   const fs::path same = dir_ / "same.html";
-  CommandRun r = Run("--problem e1 --budget-seconds 3 --json " + Quoted(same) + " --report " + Quoted(same));
+  CommandRun r =
+      Run("--problem e1 --budget-seconds 3 --json " + Quoted(same) + " --report " + Quoted(same));
   EXPECT_EQ(r.exit_code, 64) << r.err;
   EXPECT_NE(r.err.find("one would overwrite the other"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
   // report r.md -o r.html would write its Markdown summary over the result r.md.
-  const std::string fixture = ReadFile(std::string(FBV_SOURCE_DIR) + "/tests/reports/fixtures/certify_e1_certified.json");
+  const std::string fixture =
+      ReadFile(std::string(FBV_SOURCE_DIR) + "/tests/reports/fixtures/certify_e1_certified.json");
   const fs::path result = Write("r.md", fixture);
   r = Run("report " + Quoted(result) + " -o " + Quoted(dir_ / "r.html"));
   EXPECT_EQ(r.exit_code, 64) << r.err;
@@ -162,7 +168,8 @@ TEST_F(OutputCliTest, InvalidOptionValuesExit64NamingTheOption) {
     EXPECT_EQ(r.exit_code, 64) << c.args << ": " << r.err;
     // The option's own name, followed by ':' or ' ' (so "--budget-seconds" does not count for
     // "--find-S-budget-seconds", nor "--s" for "--seed").
-    const bool named = r.err.find(c.option + ":") != std::string::npos || r.err.find(c.option + " ") != std::string::npos;
+    const bool named = r.err.find(c.option + ":") != std::string::npos ||
+                       r.err.find(c.option + " ") != std::string::npos;
     EXPECT_TRUE(named) << c.args << ": " << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << c.args << ": " << r.err;
   }
@@ -170,9 +177,10 @@ TEST_F(OutputCliTest, InvalidOptionValuesExit64NamingTheOption) {
 
 TEST_F(OutputCliTest, SimulateRefusesAHorizonWithoutStepsOrWithTooManySteps) {
   // T = inf or 1e30 once ran zero steps and reported the initial state as the final one.
-  for (const std::string& args : {"simulate --problem e1 --T inf", "simulate --problem e1 --T 1e30",
-                                  "simulate --problem e1 --T 0.1 --delta 0.5", "simulate --problem e1 --T 1e9",
-                                  "reproduce --T inf", "reproduce --T 1e30", "reproduce --T 0.1"}) {
+  for (const std::string& args :
+       {"simulate --problem e1 --T inf", "simulate --problem e1 --T 1e30",
+        "simulate --problem e1 --T 0.1 --delta 0.5", "simulate --problem e1 --T 1e9",
+        "reproduce --T inf", "reproduce --T 1e30", "reproduce --T 0.1"}) {
     const CommandRun r = Run(args + " --runs 1");
     EXPECT_EQ(r.exit_code, 64) << args << ": " << r.out << r.err;
     EXPECT_NE(r.err.find("--T"), std::string::npos) << args << ": " << r.err;
@@ -187,12 +195,14 @@ TEST_F(OutputCliTest, JsonDashWritesTheDocumentToStdoutOnEveryCommand) {
     const CommandRun r = Run(c.args + " --json -");
     EXPECT_LE(r.exit_code, 2) << c.name << ": " << r.err;
     nlohmann::json doc;
-    ASSERT_NO_THROW(doc = nlohmann::json::parse(r.out)) << c.name << ": stdout is not JSON:\n" << r.out;
+    ASSERT_NO_THROW(doc = nlohmann::json::parse(r.out)) << c.name << ": stdout is not JSON:\n"
+                                                        << r.out;
     EXPECT_TRUE(doc.is_object()) << c.name;
     if (c.name.rfind("eval", 0) != 0) EXPECT_TRUE(doc.contains("command")) << c.name;
     EXPECT_FALSE(fs::exists(dir_ / "work" / "-")) << c.name << " created a file named '-'";
     // The readable text is not lost with --json - on the main job: it goes to stderr.
-    if (c.name == "certify") EXPECT_NE(r.err.find("verdict: CERTIFIED"), std::string::npos) << r.err;
+    if (c.name == "certify")
+      EXPECT_NE(r.err.find("verdict: CERTIFIED"), std::string::npos) << r.err;
   }
   // --quiet with --json -: stdout is still exactly the document.
   const CommandRun q = Run("--method obc --problem e1 --budget-seconds 3 --quiet --json -");
@@ -223,8 +233,8 @@ TEST_F(OutputCliTest, ZeroInputBoxIsRefutedWithACounterexample) {
                                  "defaults: {S: 1, s: 0.4, delta: 0.1}\n");
   for (const char* method : {"obc", "dia", "infc"}) {
     const fs::path json = dir_ / (std::string(method) + ".json");
-    const CommandRun r =
-        Run(std::string("--method ") + method + " --problem " + Quoted(problem) + " --budget-seconds 3 --json " + Quoted(json));
+    const CommandRun r = Run(std::string("--method ") + method + " --problem " + Quoted(problem) +
+                             " --budget-seconds 3 --json " + Quoted(json));
     EXPECT_EQ(r.exit_code, 1) << method << ": " << r.out << r.err;
     const nlohmann::json doc = nlohmann::json::parse(ReadFile(json));
     EXPECT_EQ(doc["verdict"], "REFUTED") << method;
