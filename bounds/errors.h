@@ -38,4 +38,11 @@ class InputError : public std::runtime_error {
   int col_ = 0;
 };
 
+/// A run stopped on request (bounds::Progress::Options::cancel returned true), e.g. Ctrl-C in the
+/// Python module. Nothing is certified: the run has no result.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
 }  // namespace fbv::bounds

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <utility>
 
+#include "bounds/errors.h"
+
 namespace fbv::bounds {
 
 namespace {
@@ -65,7 +67,8 @@ std::string FormatProgressLine(const ProgressSnapshot& p) {
 
 Progress::Progress(Options options)
     : min_interval_seconds_(options.min_interval_seconds), sink_(std::move(options.sink)),
-      max_width_(options.max_width) {
+      max_width_(options.max_width), cancel_(std::move(options.cancel)),
+      cancel_interval_ns_(static_cast<std::int64_t>(options.cancel_interval_seconds * 1e9)) {
   enabled_ = !options.quiet && (options.force || isatty(STDERR_FILENO) == 1);
   if (enabled_ && max_width_ == 0 && !sink_ && isatty(STDERR_FILENO) == 1) {
     winsize ws{};
@@ -83,6 +86,7 @@ Progress::Progress(Options options)
 Progress::~Progress() { Finish(); }
 
 void Progress::SetPhase(std::string_view phase, std::uint64_t total, std::string_view unit) {
+  if (cancel_) CheckCancel();
   if (!enabled_) return;
   {
     std::lock_guard lock(mutex_);
@@ -107,6 +111,7 @@ void Progress::Advance(std::uint64_t n) {
 }
 
 void Progress::SetDone(std::uint64_t done) {
+  if (cancel_) CheckCancel();
   if (!enabled_) return;
   done_.store(done, std::memory_order_relaxed);
   MaybePrint(false);
@@ -123,6 +128,7 @@ void Progress::SetTotal(std::uint64_t total) {
 }
 
 void Progress::SetGap(double gap) {
+  if (cancel_) CheckCancel();
   if (!enabled_) return;
   {
     std::lock_guard lock(mutex_);
@@ -139,6 +145,7 @@ void Progress::SetTimeBudget(double seconds) {
 }
 
 void Progress::SetContext(std::string_view context) {
+  if (cancel_) CheckCancel();
   if (!enabled_) return;
   {
     std::lock_guard lock(mutex_);
@@ -202,6 +209,13 @@ void Progress::Finish() {
   Emit("\r" + std::string(last_width_, ' ') + "\r");
   printed_ = false;
   last_width_ = 0;
+}
+
+void Progress::CheckCancel() {
+  const std::int64_t now = NowNs();
+  if (now < next_cancel_ns_.load(std::memory_order_relaxed)) return;
+  next_cancel_ns_.store(now + cancel_interval_ns_, std::memory_order_relaxed);
+  if (cancel_()) throw Cancelled();
 }
 
 void Progress::Emit(std::string_view text) { sink_(text); }

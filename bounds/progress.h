@@ -28,6 +28,12 @@
 ///   ... in workers: progress.Advance();  progress.AddTotal(2);  // after a bisection
 ///   ... progress.SetGap(upper - lower);
 ///   progress.Finish();   // clears the line (the destructor does it too)
+///
+/// Cancellation: with Options::cancel, SetPhase, SetDone, SetGap and SetContext (the calls a run
+/// makes from the thread that drives it, e.g. once per branch-and-bound round) ask the callback
+/// at most every `cancel_interval_seconds` and throw bounds::Cancelled (bounds/errors.h) when it
+/// returns true; the Python module stops a run on Ctrl-C this way. Advance never throws (worker
+/// threads call it). Printing and cancellation are independent: a quiet Progress can cancel.
 
 #include <atomic>
 #include <chrono>
@@ -79,6 +85,10 @@ class Progress {
     /// Longest line printed (longer ones are cut); 0: the terminal's width when printing to a
     /// terminal, no limit otherwise.
     std::size_t max_width = 0;
+    /// Asked whether to stop the run (see the file comment); called from the driving thread only.
+    std::function<bool()> cancel;
+    /// At most one call of `cancel` per interval.
+    double cancel_interval_seconds = 0.05;
   };
 
   /// Disabled when options.quiet, or when stderr is not a terminal and !options.force.
@@ -117,6 +127,8 @@ class Progress {
 
  private:
   void MaybePrint(bool force_now);
+  /// Throws bounds::Cancelled when options.cancel says so (rate-limited).
+  void CheckCancel();
   ProgressSnapshot SnapshotLocked() const;
   void Emit(std::string_view text);
 
@@ -126,6 +138,9 @@ class Progress {
   std::atomic<std::uint64_t> done_{0};
   std::atomic<std::uint64_t> total_{0};
   std::atomic<std::int64_t> next_print_ns_{0};
+  std::function<bool()> cancel_;
+  std::int64_t cancel_interval_ns_ = 0;
+  std::atomic<std::int64_t> next_cancel_ns_{0};
   std::atomic<bool> printed_once_{false};
   std::size_t max_width_ = 0;
   mutable std::mutex mutex_;  ///< guards the strings, gap_, budget_, start_, printed_, last_width_

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bounds/branch_and_bound.h"
+#include "bounds/errors.h"
 
 namespace fbv::bounds {
 namespace {
@@ -210,6 +211,35 @@ TEST(ProgressTest, BranchAndBoundWithoutProgressIsUnchanged) {
   EXPECT_EQ(a.boxes_processed, b.boxes_processed);
   EXPECT_EQ(a.enclosure.lower(), b.enclosure.lower());
   EXPECT_EQ(a.enclosure.upper(), b.enclosure.upper());
+}
+
+TEST(ProgressTest, CancelStopsABranchAndBoundWithCancelled) {
+  // A quiet Progress with a cancel callback: the search asks it each round and stops by
+  // throwing bounds::Cancelled once it says so (the Python module's Ctrl-C path).
+  int asked = 0;
+  Progress p({.quiet = true, .cancel = [&] { return ++asked >= 3; }, .cancel_interval_seconds = 0.0});
+  EXPECT_FALSE(p.enabled());
+  Objective f;
+  f.enclose = [](const IVec& b) { return -(Square(b[0]) + Square(b[1])) + b[0]; };
+  BnbOptions o;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-15;
+  o.max_boxes = 200000;
+  o.max_seconds = 60.0;
+  o.progress = &p;
+  IVec box(2);
+  box[0] = Interval(-1.0, 1.0);
+  box[1] = Interval(-1.0, 1.0);
+  EXPECT_THROW(Maximize(f, Region::Box(box), o), Cancelled);
+  EXPECT_EQ(asked, 3);
+}
+
+TEST(ProgressTest, CancelIsRateLimitedAndAdvanceNeverAsks) {
+  int asked = 0;
+  Progress p({.quiet = true, .cancel = [&] { return ++asked > 1000; }, .cancel_interval_seconds = 3600.0});
+  p.SetPhase("x", 10);
+  for (int i = 0; i < 100; ++i) p.SetDone(i), p.Advance();
+  EXPECT_EQ(asked, 1);
 }
 
 }  // namespace
