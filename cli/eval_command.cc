@@ -13,9 +13,9 @@
 #include "bounds/decay.h"
 #include "bounds/errors.h"
 #include "bounds/float_io.h"
-#include "clf/endi_problem.h"
 #include "clf/registry.h"
 #include "cli/command.h"
+#include "reports/eval_json.h"
 
 namespace fbv::cli {
 
@@ -42,21 +42,6 @@ std::string NumList(const std::vector<double>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
   return s + "]";
-}
-
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
 }
 
 std::vector<std::string> Split(const std::string& s, char sep) {
@@ -154,23 +139,11 @@ int RunEval(const EvalOptions& o) {
   std::ostringstream js, txt;
   if (!o.x.empty()) {
     const bounds::Vec x = ParsePoint(o.x, *p);
-    const bounds::DecayPoint d = bounds::DecayAt(*p, x);
+    const reports::PointEvaluation e = reports::EvaluatePoint(*p, x);
+    const bounds::DecayPoint& d = e.decay;
+    const bool degenerate = e.lambda_degenerate;
     std::vector<double> xs(x.data(), x.data() + x.size()), us(d.u.data(), d.u.data() + d.u.size());
-    bool degenerate = false;
-    if (const auto* e = dynamic_cast<const clf::EndiProblem*>(p.get())) {
-      degenerate = clf::MinimizeEndiG({x[0], x[1], x[2], x[3], x[4]}, true,
-                                      e->min_type_options().value_rel_tol).degenerate;
-    }
-    js << "{\n  \"problem\": " << JsonString(p->name()) << ",\n  \"x\": " << NumList(xs)
-       << ",\n  \"L\": " << Num(d.clf.value) << ",\n  \"lambda_minimizers\": " << NumList(d.clf.lambda_minimizers)
-       << ",\n  \"lambda_degenerate\": " << (degenerate ? "true" : "false") << ",\n  \"w\": " << Num(d.w)
-       << ",\n  \"u\": " << NumList(us) << ",\n  \"u_minimization\": \"" << (d.exact ? "exact" : "candidate")
-       << "\",\n  \"active_gradients\": [";
-    for (std::size_t i = 0; i < d.clf.active_gradients.size(); ++i) {
-      const bounds::Vec& g = d.clf.active_gradients[i];
-      js << (i ? ", " : "") << NumList(std::vector<double>(g.data(), g.data() + g.size()));
-    }
-    js << "]\n}\n";
+    js << reports::PointEvaluationJson(*p, e).dump(2) << "\n";
     txt.precision(17);
     txt << "problem " << p->name() << ", x = " << NumList(xs) << "\n  L(x) = " << Num(d.clf.value) << "\n  lambda minimisers: "
         << (d.clf.lambda_minimizers.empty() ? "(not a min-type CLF)" : NumList(d.clf.lambda_minimizers))
@@ -183,10 +156,7 @@ int RunEval(const EvalOptions& o) {
   const bounds::IVec box = ParseBox(o.box, *p);
   const bounds::Interval L = p->EncloseL(box);
   const bool ok = bounds::IsFinite(L);
-  js << "{\n  \"problem\": " << JsonString(p->name()) << ",\n  \"box\": [";
-  for (int i = 0; i < box.size(); ++i) js << (i ? ", " : "") << "[" << Num(box[i].lower()) << ", " << Num(box[i].upper()) << "]";
-  js << "],\n  \"L\": {\"lo\": " << Num(ok ? L.lower() : NAN) << ", \"hi\": " << Num(ok ? L.upper() : NAN)
-     << "},\n  \"rigorous\": " << (ok ? "true" : "false") << "\n}\n";
+  js << reports::BoxEvaluationJson(*p, box, L).dump(2) << "\n";
   txt << "problem " << p->name() << ", rigorous enclosure of L over the box\n  L in [" << Num(L.lower()) << ", "
       << Num(L.upper()) << "]" << (ok ? "" : "  (not finite: no enclosure)") << "\n";
   Emit(js.str(), txt.str(), o.json, o.quiet);

@@ -11,12 +11,11 @@
 
 #include "bounds/errors.h"
 #include "bounds/progress.h"
-#include "bounds/quantities.h"
 #include "cli/command.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
-#include "verify/constants.h"
+#include "verify/constants_choice.h"
 #include "verify/lemma_checks.h"
 
 namespace fbv::cli {
@@ -34,35 +33,6 @@ struct VerifyCliOptions {
   std::string json_path, report_path;
   bool quiet = false;
 };
-
-/// Constants from the certified branch and bound (bounds/quantities.h); nullopt if any is not ok.
-std::optional<verify::LemmaConstants> CertifiedConstants(const bounds::Problem& p, double S, double s,
-                                                         double rho_m, double ebar, double budget,
-                                                         bounds::Progress* progress) {
-  bounds::QuantityOptions qo;
-  qo.S = bounds::Interval(S);
-  qo.s = bounds::Interval(s);
-  qo.ehat = bounds::Interval(s / 8);
-  qo.qhat = bounds::Interval(s / 8);
-  qo.margin = rho_m;
-  qo.budget_seconds = budget;
-  qo.progress = progress;
-  const bounds::Quantities q = bounds::ComputeQuantities(p, qo);
-  for (const bounds::Quantity* x : q.All())
-    if (!x->ok()) return std::nullopt;
-  verify::LemmaConstants c;
-  c.S = S, c.s = s, c.ehat = s / 8, c.qhat = s / 8;
-  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Sstar.rigorous(), c.Lhatstar = q.Lhatstar.rigorous();
-  c.LipL = q.LipL.rigorous(), c.Lipf = q.Lipf.rigorous(), c.Mtilde = q.Mtilde.rigorous();
-  c.shat = q.shat.rigorous(), c.lhat = q.lhat.rigorous(), c.sstar = q.sstar.rigorous();
-  c.wbar = q.wbar.rigorous(), c.Rc = q.Rc;
-  // Not among the certified quantities: sup of L over B_{Sstar + ebar}, sampled.
-  c.Lhatstar_e = verify::EstimateConstants(p, S, s, s / 8, s / 8, rho_m, ebar, 2000, 7).Lhatstar_e;
-  c.Lhatstar_e = std::max(c.Lhatstar_e, c.Lhatstar);
-  c.certified = true;
-  c.source = "bounds::ComputeQuantities (certified enclosures, rigorous sides; Lhatstar_e sampled)";
-  return c;
-}
 
 /// "verify obc on endi: no violation in the 7 provable rows with hypotheses met (...)".
 std::string SummaryLine(const std::string& method, const std::string& problem,
@@ -110,43 +80,21 @@ int RunVerify(const VerifyCliOptions& o) {
   lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
   const double S = o.S > 0 ? o.S : d.S, s = o.s > 0 ? o.s : d.s;
 
-  // The constants: the enlarged ball needs Mtilde and LipL, so iterate the margin twice.
+  // The constants (verify/constants_choice.h).
   const auto t_constants = std::chrono::steady_clock::now();
   bounds::Progress progress({.quiet = o.quiet});
-  std::optional<verify::LemmaConstants> k;
-  const auto margin = [&](const verify::LemmaConstants& c) {
-    return verify::EnlargementMargin(lo.controller.delta, c.Mtilde, o.ebar, o.qbar, lo.controller.r,
-                                     lo.controller.alpha, c.LipL);
-  };
-  const bool theory = (o.constants == "auto" || o.constants == "theory");
-  if (theory) {
-    k = verify::TheoryExampleConstants(problem->name(), 1.0);
-    for (int it = 0; k && it < 3; ++it) k = verify::TheoryExampleConstants(problem->name(), k->Sstar + margin(*k));
-    if (!k && o.constants == "theory")
-      throw bounds::UsageError("--constants theory: no docs/theory.md section 8 values for '" + problem->name() + "'");
-  }
-  if (!k && o.constants != "certified" && o.constants != "sampled" && o.constants != "auto")
-    throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
-  verify::LemmaConstants est;
-  if (!k) {
-    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, 0.5, o.ebar, 4000, o.seed);
-    est = verify::EstimateConstants(*problem, S, s, s / 8, s / 8, margin(est), o.ebar, 4000, o.seed);
-  }
-  if (!k && (o.constants == "certified" || o.constants == "auto")) {
-    try {
-      k = CertifiedConstants(*problem, S, s, margin(est), o.ebar, o.budget_seconds, &progress);
-      progress.Finish();
-    } catch (const std::exception& e) {
-      progress.Finish();
-      if (o.constants == "certified") throw;
-      if (!o.quiet) std::cerr << "bounds-check verify: certified constants failed (" << e.what() << ")\n";
-    }
-    if (!k && o.constants == "certified")
-      throw bounds::UsageError("--constants certified: a quantity could not be enclosed within the budget");
-    if (!k && !o.quiet)
-      std::cerr << "bounds-check verify: certified constants unavailable; using sampled estimates\n";
-  }
-  if (!k) k = est;
+  verify::ConstantsRequest cr;
+  cr.mode = o.constants;
+  cr.S = S, cr.s = s, cr.ebar = o.ebar, cr.qbar = o.qbar;
+  cr.controller = lo.controller;
+  cr.seed = o.seed;
+  cr.budget_seconds = o.budget_seconds;
+  cr.progress = &progress;
+  const verify::ChosenConstants chosen = verify::ChooseLemmaConstants(*problem, cr);
+  progress.Finish();  // (the destructor clears the line when ChooseLemmaConstants throws)
+  if (!o.quiet)
+    for (const std::string& note : chosen.notes) std::cerr << "bounds-check verify: " << note << "\n";
+  const std::optional<verify::LemmaConstants> k = chosen.constants;
   const double constants_seconds = since(t_constants);
 
   const verify::LemmaCheckReport report = verify::RunLemmaChecks(*problem, *k, lo);
