@@ -55,6 +55,24 @@ else()
   message(STATUS "libgccjit not found (install libgccjit-12-dev): problem-file expressions are "
                  "interpreted only")
 endif()
+# The Python module (python/, docs/python.md) with pybind11 (Debian pybind11-dev, python3-dev).
+# Debian's python3-numpy, python3-pytest and python3-sympy belong to the system interpreter, so it
+# is preferred over another python3 first on PATH (pass -DPython_EXECUTABLE=... to choose).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(FBV_BUILD_PYTHON "Build the Python module bounds_check (pybind11)" ${pybind11_FOUND})
+if(FBV_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "FBV_BUILD_PYTHON is ON but pybind11 was not found (install pybind11-dev python3-dev)")
+endif()
+if(FBV_BUILD_PYTHON)
+  # The static libraries go into the extension module too. -fno-semantic-interposition keeps
+  # GCC's inlining across functions of one file as without -fPIC.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 if(FBV_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -77,6 +95,14 @@ add_subdirectory(clf)
 add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(cli)
+
+if(FBV_BUILD_TESTS)
+  enable_testing()
+endif()
+if(FBV_BUILD_PYTHON)
+  add_subdirectory(python)
+  message(STATUS "Python module bounds_check: PYTHONPATH=${CMAKE_BINARY_DIR}/python (${Python_EXECUTABLE})")
+endif()
 
 if(FBV_BUILD_TESTS)
   enable_testing()

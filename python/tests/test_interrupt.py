@@ -1,0 +1,66 @@
+"""A long certification stops on Ctrl-C (SIGINT) with KeyboardInterrupt, promptly, and the
+module works afterwards; the GIL is released while it runs."""
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import bounds_check as bc
+
+# A chain of three integrators with its LQR quadratic CLF (Q = I, R = 1): the wbar search runs
+# for tens of seconds before its 4 M box budget (docs/python.md; measured 26-40 s on 2 cores).
+CHAIN3 = dict(
+    state=["x1", "x2", "x3"], input=["u"], input_box=[(-1, 1)], dynamics=["x2", "x3", "u"],
+    clf="2.41421356*x1^2 + 2*2.41421356*x1*x2 + 2*x1*x3 + 4.82842712*x2^2 + 2*2.41421356*x2*x3 "
+        "+ 2.41421356*x3^2",
+    defaults={"S": "0.05", "s": "0.02", "delta": "0.01"})
+
+
+def test_sigint_interrupts_a_long_certification():
+    p = bc.Problem(**CHAIN3)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            bc.certify(p, budget_seconds=600.0)
+    finally:
+        timer.cancel()
+    elapsed = time.monotonic() - t0
+    assert elapsed < 1.0 + 5.0, elapsed
+    # Still usable.
+    assert bc.certify("e1", budget_seconds=60.0).verdict == "CERTIFIED"
+
+
+def test_gil_is_released_during_a_certification():
+    p = bc.Problem(**CHAIN3)
+    ticks = []
+    stop = threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.01)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    t0 = time.monotonic()
+    try:
+        bc.certify(p, budget_seconds=1.5)
+    finally:
+        stop.set()
+        t.join()
+    # The Python thread kept running while C++ worked (it would stall with the GIL held).
+    during = [x for x in ticks if t0 + 0.2 < x < t0 + 1.2]
+    assert len(during) >= 20, len(during)
+
+
+def test_budget_is_honoured():
+    p = bc.Problem(**CHAIN3)
+    t0 = time.monotonic()
+    r = bc.certify(p, budget_seconds=2.0)
+    assert time.monotonic() - t0 < 2.0 + 6.0
+    assert r.verdict != "CERTIFIED" or all(q.rigorous for q in r.quantities.values())
