@@ -63,4 +63,5 @@ def test_budget_is_honoured():
     t0 = time.monotonic()
     r = bc.certify(p, budget_seconds=2.0)
     assert time.monotonic() - t0 < 2.0 + 6.0
-    assert r.verdict != "CERTIFIED" or all(q.rigorous for q in r.quantities.values())
+    # The searches need tens of seconds: the budget stops them and nothing is certified.
+    assert r.verdict == "INCONCLUSIVE" and "time-limit" in r.reason, (r.verdict, r.reason)
