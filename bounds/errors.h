@@ -44,4 +44,11 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped on request (bounds::Progress::Options::cancel returned true), e.g. Ctrl-C in the
+/// Python module. Nothing is certified: the run has no result.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
 }  // namespace fbv::bounds

@@ -14,13 +14,12 @@
 #include "bounds/certify.h"
 #include "bounds/errors.h"
 #include "bounds/progress.h"
-#include "bounds/quantities.h"
 #include "cli/command.h"
 #include "cli/output.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
-#include "verify/constants.h"
+#include "verify/constants_choice.h"
 #include "verify/lemma_checks.h"
 
 namespace fbv::cli {
@@ -85,61 +84,25 @@ int RunVerify(const VerifyCliOptions& o) {
   lo.ebar = o.ebar, lo.qbar = o.qbar, lo.samples = o.samples, lo.seed = o.seed, lo.chi = o.chi;
   if (!((o.s > 0 ? o.s : d.s) < (o.S > 0 ? o.S : d.S))) throw bounds::UsageError("--s must be smaller than --S");
 
-  // The constants. Certified and sampled ones live on the main job's balls (the same
-  // bounds::MainJobQuantityOptions); the closed forms of docs/theory.md 8 on the smallest ball of
-  // the fixed point. Whether a ball is large enough is a hypothesis of the rows.
+  // The constants (verify/constants_choice.h).
   const auto t_constants = std::chrono::steady_clock::now();
   bounds::Progress progress({.quiet = o.quiet});
-  if (o.constants != "auto" && o.constants != "theory" && o.constants != "certified" && o.constants != "sampled")
-    throw bounds::UsageError("--constants must be auto, theory, certified or sampled");
-  if (o.margin_given && !(std::isfinite(o.margin) && o.margin >= 0))
-    throw bounds::UsageError("--margin must be a finite number >= 0");
-  bounds::CertifyOptions main_job;
-  main_job.method = verify::MethodName(lo.method);
-  if (o.S > 0) main_job.S = bounds::Interval(o.S);
-  if (o.s > 0) main_job.s = bounds::Interval(o.s);
-  if (o.margin_given) main_job.margin = o.margin;
-  main_job.budget_seconds = o.budget_seconds;
-  main_job.progress = &progress;
-  bounds::QuantityOptions qo;
-  try {
-    qo = bounds::MainJobQuantityOptions(*problem, main_job);
-  } catch (const std::invalid_argument& e) {
-    throw bounds::UsageError(std::string("verify: ") + e.what());
-  }
-  const double ehat = qo.ehat.lower(), qhat = qo.qhat.lower();
-  const double main_margin = qo.margin ? *qo.margin : (qo.ehat + qo.qhat).upper();
-  // The closed forms are for S = 1, s = 0.4 (docs/theory.md 8): another S or s is not theirs.
-  const bool theory_radii = (o.S <= 0 || o.S == 1.0) && (o.s <= 0 || o.s == 0.4) && !o.margin_given;
-  std::optional<verify::LemmaConstants> k;
-  if ((o.constants == "auto" && theory_radii) || o.constants == "theory") {
-    k = verify::TheoryExampleConstantsAtFixedPoint(problem->name(), lo.method, lo.controller.delta, o.ebar,
-                                                   o.qbar, lo.controller.r, lo.controller.alpha);
-    if (o.constants == "theory" && (!k || !theory_radii))
-      throw bounds::UsageError("--constants theory: no docs/theory.md section 8 values for '" + problem->name() +
-                               "'" + (k ? " with these --S, --s, --margin (they are for S = 1, s = 0.4)" : ""));
-  }
-  std::string certified_unavailable;
-  if (!k && (o.constants == "certified" || o.constants == "auto")) {
-    try {
-      const bounds::Quantities q = bounds::ComputeQuantities(*problem, qo);
-      k = verify::CertifiedLemmaConstants(*problem, q, qo, o.ebar, 0.1 * o.budget_seconds, &certified_unavailable);
-      progress.Finish();
-    } catch (const std::exception& e) {
-      progress.Finish();
-      if (o.constants == "certified") throw;
-      certified_unavailable = e.what();
-    }
-    if (!k && o.constants == "certified")
-      throw bounds::UsageError("--constants certified: unavailable: " + certified_unavailable);
-    if (!k && !o.quiet)
-      std::cerr << "bounds-check verify: certified constants unavailable (" << certified_unavailable
-                << "); using sampled estimates\n";
-  }
-  if (!k) {
-    k = verify::EstimateConstants(*problem, qo.S.upper(), qo.s.lower(), ehat, qhat, main_margin, o.ebar, 4000, o.seed);
-    k->certified_unavailable = certified_unavailable;
-  }
+  verify::ConstantsRequest cr;
+  cr.mode = o.constants;
+  cr.method = lo.method;
+  if (o.S > 0) cr.S = o.S;
+  if (o.s > 0) cr.s = o.s;
+  if (o.margin_given) cr.margin = o.margin;
+  cr.ebar = o.ebar, cr.qbar = o.qbar;
+  cr.controller = lo.controller;
+  cr.seed = o.seed;
+  cr.budget_seconds = o.budget_seconds;
+  cr.progress = &progress;
+  const verify::ChosenConstants chosen = verify::ChooseLemmaConstants(*problem, cr);
+  progress.Finish();  // (the destructor clears the line when ChooseLemmaConstants throws)
+  if (!o.quiet)
+    for (const std::string& note : chosen.notes) std::cerr << "bounds-check verify: " << note << "\n";
+  const std::optional<verify::LemmaConstants> k = chosen.constants;
   const double constants_seconds = since(t_constants);
 
   const verify::LemmaCheckReport report = verify::RunLemmaChecks(*problem, *k, lo);
