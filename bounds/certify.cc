@@ -101,6 +101,7 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
     out.push_back(f);
   }
   for (const Quantity* x : q.All()) {
+    if (x->informational) continue;  // no certificate of this run uses it (Sstar or Sreach)
     Finding f;
     f.check = "enclosure of " + x->name;
     f.detail = x->note;
@@ -123,7 +124,7 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
   out.push_back(CheckLessEq("Sstar shell", jump, Interval(q.shell), "hypothesis-unmet:Sstar-shell",
                             "delta (Mtilde + qbar) <= shell width: samples cannot jump over the shell where L > Lhat"));
   // Rc fixed point (docs/theory.md 2.4 item 1): rho_m = Rc - Sstar >= every excursion.
-  const Interval rho_m = Interval(q.Rc) - Hi(q.Sstar);
+  const Interval rho_m = Interval(q.Rc) - Interval(q.Rstar);
   Interval need = boost::numeric::max(jump, r.ebar);
   if (r.method == "dia") need = boost::numeric::max(need, r.r);
   if (r.method == "infc") need = boost::numeric::max(need, r.ebar + Square(r.alpha) * Hi(q.LipL));

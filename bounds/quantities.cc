@@ -207,7 +207,7 @@ double Quantity::rigorous() const {
 }
 
 std::vector<const Quantity*> Quantities::All() const {
-  return {&Lhat, &Sstar, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
+  return {&Lhat, &Sstar, &Sreach, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
 }
 
 bool Quantities::reproducible() const {
@@ -552,6 +552,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   if (o.stop_at_counterexample && Q.violation) {
     for (auto [q, name, side] : {std::tuple{&Q.Lhat, "Lhat", RigorousSide::kUpper},
                                  {&Q.Sstar, "Sstar", RigorousSide::kUpper},
+                                 {&Q.Sreach, "Sreach", RigorousSide::kBoth},
                                  {&Q.Lhatstar, "Lhatstar", RigorousSide::kUpper},
                                  {&Q.LipL, "LipL", RigorousSide::kUpper},
                                  {&Q.Lipf, "Lipf", RigorousSide::kUpper},
@@ -590,6 +591,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.shell = margin > 0.0 ? margin : default_margin;
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
+  Q.Sreach = MakeQuantity("Sreach", RigorousSide::kBoth);
+  Q.Sreach.note =
+      "a radius R >= max(S, Sstar_lo) with inf L > Lhat proven on the shell R <= |x| <= R + margin: samples "
+      "from {L <= Lhat} stay in B_R (docs/theory.md 2.3.2)";
   Q.Sstar.note =
       "upper end: inf L > Lhat proven on the shell R <= |x| <= R + margin, on the annulus out to the "
       "outer search radius and beyond it; lower end: a point proven in {L <= Lhat}";
@@ -659,6 +664,14 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         if (shell_above(mid)) R_ok = mid;
         else R_fail = mid;
       }
+      // The first shell proven is Sreach (docs/theory.md 2.3.2): what the certificate needs when
+      // the rest of the exterior cannot be proven.
+      if (!Q.Sreach.ok()) {
+        Q.Sreach.enclosure = Interval(R_ok);
+        Q.Sreach.boxes = Q.Sstar.boxes;
+        Q.Sreach.stop = "decided";
+        Q.Sreach.stopped_by = Q.Sstar.stopped_by;
+      }
       // The shell is proven; now all of |x| >= R_ok + shell: the annulus out to R_outer, then the
       // exterior beyond it.
       const double far_inner = R_ok + Q.shell;
@@ -704,15 +717,28 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     }
   }
   phase("Sstar", t0);
-  const double Sstar_hi = Q.Sstar.ok() ? Q.Sstar.enclosure.upper() : kInf;
+  // The certificate stands on Sstar when it is enclosed, else on Sreach (docs/theory.md 2.3.2).
+  Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
+  if (Q.Sstar.ok()) {
+    Q.Rstar = Q.Sstar.enclosure.upper();
+    Q.Sreach.informational = true;
+    Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
+  } else if (Q.Sreach.ok()) {
+    Q.Rstar = Q.Sreach.enclosure.upper();
+    Q.Sstar.informational = true;
+    Q.Sstar.note += " (not enclosed: the certificate stands on Sreach, docs/theory.md 2.3.2)";
+    Q.Lhatstar.note = "sup of L over |x| <= Sreach (Sstar not enclosed; docs/theory.md 2.3.2)";
+  } else {
+    Q.Rstar = kInf;
+    Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
+  }
+  const double Sstar_hi = Q.Rstar;
   Q.Rc = (Interval(Sstar_hi) + Interval(margin)).upper();
 
-  // 3. Lhatstar = sup_{|x| <= Sstar} L.
+  // 3. Lhatstar = sup_{|x| <= Rstar} L.
   t0 = Now();
-  Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
-  Q.Lhatstar.note = "sup of L over |x| <= Sstar.hi";
   const double lhatstar_share = deadline_share(0.08);
-  if (Q.Sstar.ok()) {
+  if (std::isfinite(Q.Rstar)) {
     const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi),
                                  SearchOptions(o, lhatstar_share, "Lhatstar"));
     Absorb(Q.Lhatstar, r);
@@ -926,7 +952,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   phase("wbar", t0);
   for (const Quantity* q : Q.All())
-    if (!q->ok() && q->stop != "not run")
+    if (!q->ok() && q->stop != "not run" && !q->informational)
       Q.problems.push_back(q->name + ": enclosure not finite (" + q->stop + ")");
   return Q;
 }

@@ -59,6 +59,10 @@ struct Quantity {
   /// budget did, else converged.
   BudgetStop stopped_by = BudgetStop::kNotRun;
   std::string note;              ///< method of computation, limitations
+  /// True for a quantity that no certificate of this run uses (reported for reference): Sstar
+  /// when it is not enclosed and the certificate stands on Sreach instead, Sreach when Sstar is
+  /// enclosed. An informational quantity that is not ok() never makes a verdict INCONCLUSIVE.
+  bool informational = false;
   /// True when both ends are finite (an empty / NaN / unbounded enclosure never certifies).
   bool ok() const { return IsFinite(enclosure); }
   /// The rigorous end (upper or lower); NaN when not ok().
@@ -140,7 +144,16 @@ inline constexpr unsigned long long kSstarEstimateSeed = 20250316;
 /// All quantities of docs/theory.md 2.2 plus the search facts.
 struct Quantities {
   Quantity Lhat, Sstar, Lhatstar, LipL, Lipf, Mtilde, shat, lhat, sstar, wbar;
-  double Rc = 0.0;          ///< radius of the constants ball
+  /// Sreach (docs/theory.md 2.3.2): a radius R >= max(S, Sstar_lo) with L > Lhat.hi proven on the
+  /// shell R <= |x| <= R + shell (the first shell the Sstar search proves, before any far part of
+  /// the sublevel set is looked for). Sampled states from {L <= Lhat} cannot cross the shell, so
+  /// they stay in B_R: Lemma 1 needs no more. Exact ([R, R], both sides): the certified number is
+  /// the radius itself.
+  Quantity Sreach;
+  /// The radius the certificate stands on: Sstar.hi when Sstar is enclosed, else Sreach.hi (then
+  /// Lhatstar is the sup of L over B_Sreach); +inf when neither is available.
+  double Rstar = 0.0;
+  double Rc = 0.0;          ///< radius of the constants ball, Rstar + margin
   double shell = 0.0;       ///< width of the Sstar shell (= the margin, or ehat + qhat if 0)
   std::optional<DecayViolation> violation;  ///< from the wbar search
   std::vector<std::string> problems;        ///< reasons a quantity could not be computed
@@ -149,7 +162,7 @@ struct Quantities {
   /// Sampling passes that the wall clock ended before their fixed counts ("counterexample search",
   /// "Sstar lower bound"); the quantities record their own clock stops in Quantity::stopped_by.
   std::vector<std::string> clock_stopped;
-  /// The quantities in the order of docs/theory.md 2.2.
+  /// The quantities in the order of docs/theory.md 2.2 (Sreach after Sstar).
   std::vector<const Quantity*> All() const;
   /// True when no search and no sampling pass was ended by the clock: the same options then give
   /// the same numbers on every machine.

@@ -33,6 +33,7 @@ json QuantityJson(const bounds::Quantity& q) {
   j["stopped_by"] = bounds::ToString(q.stopped_by);
   j["note"] = q.note;
   j["ok"] = q.ok();
+  j["informational"] = q.informational;
   return j;
 }
 

@@ -19,7 +19,7 @@ namespace {
 constexpr std::size_t kMaxTableRows = 200;
 constexpr int kMaxDepth = 6;
 
-const char* const kQuantityOrder[] = {"Lhat", "Sstar", "Lhatstar", "LipL", "Lipf", "Mtilde",
+const char* const kQuantityOrder[] = {"Lhat", "Sstar", "Sreach", "Lhatstar", "LipL", "Lipf", "Mtilde",
                                       "shat", "lhat", "sstar", "wbar"};
 
 std::string Section(const std::string& id, const std::string& title, const std::string& body) {
@@ -290,7 +290,7 @@ const std::set<std::string>& RenderedTopLevelKeys() {
 
 std::string HtmlSymbol(const std::string& key) {
   static const std::map<std::string, std::string> symbols = {
-      {"Lhat", "L&#770;"}, {"Sstar", "S<sup>*</sup>"}, {"Lhatstar", "L&#770;<sup>*</sup>"},
+      {"Lhat", "L&#770;"}, {"Sstar", "S<sup>*</sup>"}, {"Sreach", "S<sub>reach</sub>"}, {"Lhatstar", "L&#770;<sup>*</sup>"},
       {"LipL", "Lip<sub>L</sub>"}, {"Lipf", "Lip<sub>f</sub>"}, {"Mtilde", "M&#771;"},
       {"shat", "s&#770;"}, {"lhat", "&#8467;&#770;"}, {"sstar", "s<sup>*</sup>"},
       {"wbar", "w&#772;"}, {"ebar", "&#275;"}, {"qbar", "q&#772;"}, {"ehat", "e&#770;"},
@@ -304,7 +304,7 @@ std::string HtmlSymbol(const std::string& key) {
 
 std::string TextSymbol(const std::string& key) {
   static const std::map<std::string, std::string> symbols = {
-      {"Lhat", "L̂"}, {"Sstar", "S*"}, {"Lhatstar", "L̂*"}, {"LipL", "Lip_L"}, {"Lipf", "Lip_f"},
+      {"Lhat", "L̂"}, {"Sstar", "S*"}, {"Sreach", "S_reach"}, {"Lhatstar", "L̂*"}, {"LipL", "Lip_L"}, {"Lipf", "Lip_f"},
       {"Mtilde", "M̃"}, {"shat", "ŝ"}, {"lhat", "ℓ̂"}, {"sstar", "s*"}, {"wbar", "w̄"},
       {"ebar", "ē"}, {"qbar", "q̄"}, {"ehat", "ê"}, {"qhat", "q̂"}, {"delta", "δ"},
       {"alpha", "α"}, {"beta", "β"}, {"chi", "χ"}, {"nu", "ν"}, {"mu", "μ"}, {"Rc", "R_c"},
@@ -317,7 +317,8 @@ std::string QuantityDefinition(const std::string& key) {
   static const std::map<std::string, std::string> defs = {
       {"Lhat", "sup over ‖x‖ ≤ S of L(x)"},
       {"Sstar", "α1⁻¹(L̂): overshoot radius, {L ≤ L̂} ⊆ B(S*)"},
-      {"Lhatstar", "sup over ‖x‖ ≤ S* of L(x)"},
+      {"Sreach", "a radius R with L > L̂ proven on R ≤ ‖x‖ ≤ R + ρ_m: samples from {L ≤ L̂} stay in B(R); used when S* is not enclosed (docs/theory.md 2.3.2)"},
+      {"Lhatstar", "sup over ‖x‖ ≤ S* (S_reach when S* is not enclosed) of L(x)"},
       {"LipL", "Lipschitz constant of L on B(R_c)"},
       {"Lipf", "sup over u ∈ U of the Lipschitz constant of f(·, u) on B(R_c)"},
       {"Mtilde", "sup over ‖x‖ ≤ R_c, u ∈ U of ‖f(x, u)‖"},
@@ -325,7 +326,7 @@ std::string QuantityDefinition(const std::string& key) {
       {"lhat", "α1(ŝ) = inf over ‖x‖ ≥ ŝ of L(x)"},
       {"sstar", "α2⁻¹(ℓ̂/4): core radius, B(s*) ⊆ {L ≤ ℓ̂/4}"},
       {"wbar", "inf over s*/2 ≤ ‖x‖ ≤ R_c of w(x) (erratum E1)"},
-      {"Rc", "S* + ρ_m: radius of the ball carrying the constants"}};
+      {"Rc", "S* (or S_reach) + ρ_m: radius of the ball carrying the constants"}};
   const auto it = defs.find(key);
   return it == defs.end() ? "" : it->second;
 }

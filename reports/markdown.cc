@@ -157,7 +157,7 @@ std::string RenderMarkdown(const json& result) {
            "the rigorous side proves." + (budget.empty() ? "" : " " + Md(budget)) + "\n\n" +
            Header({"quantity", "enclosure", "certified", "rigorous side", "witness", "stopped by"});
     std::vector<std::string> keys;
-    for (const char* k : {"Lhat", "Sstar", "Lhatstar", "LipL", "Lipf", "Mtilde", "shat", "lhat", "sstar", "wbar"}) {
+    for (const char* k : {"Lhat", "Sstar", "Sreach", "Lhatstar", "LipL", "Lipf", "Mtilde", "shat", "lhat", "sstar", "wbar"}) {
       if (q->contains(k)) keys.push_back(k);
     }
     for (auto it = q->begin(); it != q->end(); ++it) {

@@ -176,7 +176,7 @@ LemmaConstants EstimateConstants(const bounds::Problem& problem, double S, doubl
 std::string QuantityFailures(const bounds::Quantities& q) {
   std::string failed, not_run;
   for (const bounds::Quantity* x : q.All()) {
-    if (x->ok()) continue;
+    if (x->ok() || x->informational) continue;
     if (x->stop == "not run") {
       not_run += (not_run.empty() ? "" : ", ") + x->name;
     } else {
@@ -208,7 +208,7 @@ std::optional<LemmaConstants> CertifiedLemmaConstants(const bounds::Problem& p,
   }
   LemmaConstants c;
   c.S = qo.S.upper(), c.s = qo.s.lower(), c.ehat = qo.ehat.lower(), c.qhat = qo.qhat.lower();
-  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Sstar.rigorous(), c.Lhatstar = q.Lhatstar.rigorous();
+  c.Lhat = q.Lhat.rigorous(), c.Sstar = q.Rstar, c.Lhatstar = q.Lhatstar.rigorous();
   c.LipL = q.LipL.rigorous(), c.Lipf = q.Lipf.rigorous(), c.Mtilde = q.Mtilde.rigorous();
   c.shat = q.shat.rigorous(), c.lhat = q.lhat.rigorous(), c.sstar = q.sstar.rigorous();
   c.wbar = q.wbar.rigorous(), c.Rc = q.Rc;

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
+#include "bounds/certify.h"
 #include "bounds/quantities.h"
 #include "clf/problem_file.h"
 
@@ -144,6 +146,50 @@ TEST(SstarSublevelTest, ProvenExteriorGivesTheExactRadius) {
   EXPECT_LE(q.Sstar.enclosure.lower(), 1.0);
   EXPECT_GE(q.Sstar.enclosure.upper(), 1.0);
   EXPECT_LT(q.Sstar.enclosure.upper(), 1.0 + 2e-3);
+}
+
+// The certificate does not need S* (docs/theory.md 2.3.2): with the exterior unproven, it stands on
+// Sreach, the first proven shell, which for this connected sublevel set {x^2 + y^2 <= 1} is 1 up to
+// the tolerance; Sstar is then informational and never decides the verdict. On the Sstar-only
+// construction this problem (like every quadratic CLF with a cross term) was INCONCLUSIVE.
+TEST(SstarSublevelTest, UnprovenExteriorCertifiesOnTheReachableRadius) {
+  const auto p = Make("(x - y)^2 + 2*x*y", 2);
+  const Quantities q = Compute(*p);
+  ASSERT_FALSE(q.Sstar.ok());
+  EXPECT_TRUE(q.Sstar.informational);
+  ASSERT_TRUE(q.Sreach.ok());
+  EXPECT_FALSE(q.Sreach.informational);
+  EXPECT_GE(q.Sreach.enclosure.lower(), 1.0);
+  EXPECT_LT(q.Sreach.enclosure.upper(), 1.0 + 2e-3);
+  EXPECT_EQ(q.Rstar, q.Sreach.enclosure.upper());
+  // The shell property, by independent double sampling: L > Lhat.hi on R <= |x| <= R + shell.
+  for (int k = 0; k < 720; ++k) {
+    const double r = q.Rstar + q.shell * (k % 7) / 6.0, t = k * 0.00872664625997164788;
+    const double x = r * std::cos(t), y = r * std::sin(t);
+    EXPECT_GT((x - y) * (x - y) + 2 * x * y, q.Lhat.enclosure.upper() * (1 - 1e-12));
+  }
+  ASSERT_TRUE(q.Lhatstar.ok());
+  EXPECT_GE(q.Lhatstar.enclosure.upper(), q.Rstar * q.Rstar * (1 - 1e-12));  // sup over B_Rstar of |x|^2
+  CertifyOptions co;
+  co.method = "obc";
+  co.S = Interval(1.0);
+  co.s = Exact(2, 5);
+  co.max_boxes = 200000;
+  co.budget_seconds = std::numeric_limits<double>::infinity();
+  const CertifyResult r = Certify(*p, co);
+  EXPECT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
+  EXPECT_TRUE(r.quantities.Sstar.informational);
+}
+
+// When Sstar is enclosed the certificate uses it (the paper's construction) and Sreach is
+// informational.
+TEST(SstarSublevelTest, EnclosedSstarIsTheRadiusOfTheCertificate) {
+  const auto p = Make("x^2 + y^2", 2);
+  const Quantities q = Compute(*p);
+  ASSERT_TRUE(q.Sstar.ok());
+  EXPECT_FALSE(q.Sstar.informational);
+  EXPECT_TRUE(q.Sreach.informational);
+  EXPECT_EQ(q.Rstar, q.Sstar.enclosure.upper());
 }
 
 }  // namespace
