@@ -61,7 +61,12 @@ Interval FiniteStepRate(const Problem& p, const IVec& X, const Interval& delta) 
   for (const Vec& u : DecayInputCandidates(p, c)) {
     const IVec f = p.F(X, PointBox(u));
     IVec Xp(X.size());
-    for (int i = 0; i < X.size(); ++i) Xp[i] = boost::numeric::hull(X[i], X[i] + delta * f[i]);
+    bool enclosed = true;
+    for (int i = 0; i < X.size(); ++i) {
+      Xp[i] = Hull(X[i], X[i] + delta * f[i]);
+      enclosed = enclosed && !IsEmpty(Xp[i]);
+    }
+    if (!enclosed) continue;  // f not enclosed on X: no bound from this input
     double worst = -kInf;
     for (const IVec& g : p.EncloseGradients(Xp)) {
       Interval d(0.0);

@@ -52,10 +52,11 @@ T Square(const T& x) {
 
 namespace dual_detail {
 
-/// Hull of two scalars (intervals only).
+/// Hull of two scalars (intervals only) that stays empty when either is empty (bounds::Hull): a
+/// derivative that could not be enclosed (empty) must never be dropped from a Clarke hull.
 template <typename T>
 T Hull(const T& a, const T& b) {
-  return boost::numeric::hull(a, b);
+  return ::fbv::bounds::Hull(a, b);
 }
 
 /// Scalar square for any T (interval: tight form).

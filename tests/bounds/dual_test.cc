@@ -223,6 +223,21 @@ TEST(DualTest, KinksGiveTheClarkeHullOverIntervalsAndOneSideOverDouble) {
   EXPECT_EQ(min(Dd::Variable(1.0, 0), Dd(1.0)).d[0], 1.0);  // tie: first argument
 }
 
+// A piece whose derivative could not be enclosed (empty) stays in the Clarke hull of min, max and
+// abs: dropping it (boost::numeric::hull returns the other operand) left a gradient enclosure
+// without that piece's gradients, under the centred form.
+TEST(DualTest, AnEmptyDerivativeIsNeverDroppedFromTheHull) {
+  using D = Dual<Interval, 1>;
+  D a(Interval(0.0, 1.0));
+  a.d[0] = Interval::empty();
+  const D y = D::Variable(Interval(0.5, 3.0), 0);
+  EXPECT_TRUE(IsEmpty(min(a, y).d[0]));
+  EXPECT_TRUE(IsEmpty(max(a, y).d[0]));
+  D z(Interval(-1.0, 1.0));
+  z.d[0] = Interval::empty();
+  EXPECT_TRUE(IsEmpty(abs(z).d[0]));
+}
+
 TEST(DualTest, SqrtAtZeroNeverGivesAFiniteWrongDerivative) {
   using D = Dual<Interval, 1>;
   const D r = sqrt(D::Variable(Interval(0.0, 1.0), 0));
