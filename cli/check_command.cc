@@ -67,7 +67,8 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   const auto line = [&](const bounds::Quantity& q) {
     std::string side = bounds::ToString(q.side);
     out << "  " << q.name << std::string(q.name.size() < 9 ? 9 - q.name.size() : 1, ' ') << I6(q.enclosure)
-        << "  " << side << (q.ok() ? "" : "  NOT FINITE") << "  [" << q.stop
+        << "  " << side << (q.ok() ? "" : "  NOT FINITE")
+        << (q.informational ? "  (informational: not used by the certificate)" : "") << "  [" << q.stop
         << (q.stopped_by == bounds::BudgetStop::kNotRun ? "" : ", stopped by " + bounds::ToString(q.stopped_by))
         << ", " << q.boxes << " boxes, " << FormatUp(q.seconds, 3) << " s]\n";
   };
