@@ -31,7 +31,95 @@ std::string Num(double v) {
   return os.str();
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : (v[h - 1] + v[h]) / 2;
+}
+
+std::string HorizonText(double T) {
+  std::ostringstream os;
+  os << T;
+  return os.str();
+}
+
 }  // namespace
+
+std::string InitialKindName(InitialKind kind) {
+  return kind == InitialKind::kRandom ? "random" : "fixed";
+}
+
+InitialKind ParseInitialKind(const std::string& name) {
+  if (name == "random") return InitialKind::kRandom;
+  if (name == "fixed") return InitialKind::kFixed;
+  throw bounds::UsageError("--initial must be random or fixed, not '" + name + "'");
+}
+
+std::string CanonicalSetupName(const ReproduceSetup& s) {
+  return InitialKindName(s.initial) + "/T" + HorizonText(s.T) + "/" + MetricMeanName(s.metric.mean) +
+         "/" + MetricTimeName(s.metric.time) + "/" + (s.noise_on_sphere ? "sphere" : "ball");
+}
+
+std::vector<ReproduceSetup> NamedSetups() {
+  ReproduceSetup documented;
+  documented.name = "documented";
+  documented.description =
+      "docs/theory.md 6.3: 20 seeded random states of norm S (state 0 the paper's), T = 20, "
+      "M = |mean x(T)|, D = |std x(T)|, noise uniform in the ball";
+  ReproduceSetup paper_state = documented;
+  paper_state.name = "paper-state";
+  paper_state.initial = InitialKind::kFixed;
+  paper_state.description =
+      "as documented, but all runs from the paper's state (-1, 0.5, 0.2, 0.1, 0.1), which defines S";
+  ReproduceSetup fitted = documented;
+  fitted.name = "fitted";
+  fitted.initial = InitialKind::kFixed;
+  fitted.T = 20;
+  fitted.metric = {MetricMean::kNormOfMean, MetricTime::kFinal};
+  fitted.noise_on_sphere = false;
+  fitted.description =
+      "the candidate that fits the paper's Tables 3/4 best (docs/reproduction.md): all runs from "
+      "the paper's state, T = 20, M = |mean x(T)|, D = |std x(T)|, noise uniform in the ball";
+  return {documented, paper_state, fitted};
+}
+
+ReproduceSetup SetupByName(const std::string& name) {
+  std::string aliases;
+  for (const ReproduceSetup& s : NamedSetups()) {
+    if (s.name == name) return s;
+    aliases += (aliases.empty() ? "" : ", ") + s.name;
+  }
+  // Canonical form INITIAL/T<T>/MEAN/TIME/NOISE.
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(name);
+  while (std::getline(in, part, '/')) parts.push_back(part);
+  const std::string usage = "unknown setup '" + name + "' (expected one of " + aliases +
+                            ", or INITIAL/T<T>/MEAN/TIME/NOISE such as "
+                            "fixed/T40/mean-of-norms/final/sphere)";
+  if (parts.size() != 5 || parts[1].size() < 2 || parts[1][0] != 'T') throw bounds::UsageError(usage);
+  ReproduceSetup s;
+  try {
+    s.initial = ParseInitialKind(parts[0]);
+    s.metric.mean = ParseMetricMean(parts[2]);
+    s.metric.time = ParseMetricTime(parts[3]);
+  } catch (const bounds::UsageError&) {
+    throw bounds::UsageError(usage);
+  }
+  std::size_t used = 0;
+  try {
+    s.T = std::stod(parts[1].substr(1), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != parts[1].size() - 1 || !(s.T > 0) || !std::isfinite(s.T)) throw bounds::UsageError(usage);
+  if (parts[4] != "ball" && parts[4] != "sphere") throw bounds::UsageError(usage);
+  s.noise_on_sphere = parts[4] == "sphere";
+  s.name = CanonicalSetupName(s);
+  s.description = "candidate setup " + s.name;
+  return s;
+}
 
 std::vector<Claim> EvaluateClaims(const std::vector<ReproduceCell>& cells) {
   std::map<Key, const ReproduceCell*> at;
@@ -158,6 +246,22 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
                           const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<bounds::Problem> problem = clf::MakeProblem(options.problem);
+  const ReproduceSetup& setup = options.setup;
+  std::vector<Vec> fixed_states;
+  if (setup.initial == InitialKind::kFixed) {
+    Vec x0 = setup.x0;
+    if (x0.size() == 0) {
+      const auto paper = PaperInitialState(*problem);
+      if (!paper)
+        throw bounds::UsageError("--initial fixed needs --x0 for problem '" + problem->name() +
+                                 "' (no paper state)");
+      x0 = *paper;
+    }
+    if (x0.size() != problem->n())
+      throw bounds::UsageError("--x0 has dimension " + std::to_string(x0.size()) + ", problem '" +
+                               problem->name() + "' has " + std::to_string(problem->n()));
+    fixed_states.assign(static_cast<size_t>(std::max(1, options.runs)), x0);
+  }
   struct Job {
     Method method;
     double delta, ebar, qbar;
@@ -169,6 +273,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       for (double e : options.noise_levels)
         for (double q : options.noise_levels) jobs.push_back({m, d, e, q});
   ReproduceResult result;
+  result.setup = setup;
   result.cells.resize(jobs.size());
   result.threads = std::max(1, options.threads);
   std::atomic<int> next{0}, done{0};
@@ -190,8 +295,11 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       so.controller.path = SolverPath::kStructured;
       so.ebar = job.ebar;
       so.qbar = job.qbar;
-      so.T = options.T;
+      so.T = setup.T;
       so.runs = options.runs;
+      so.initial_states = fixed_states;
+      so.metric = setup.metric;
+      so.noise_on_sphere = setup.noise_on_sphere;
       so.seed = options.seed;
       so.threads = 1;
       so.progress = options.progress;
@@ -199,10 +307,18 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       ReproduceCell& cell = result.cells[j];
       cell.method = job.method, cell.delta = job.delta, cell.ebar = job.ebar, cell.qbar = job.qbar;
       cell.M = sim.M, cell.D = sim.D, cell.seconds_per_run = sim.seconds_per_run;
+      for (const RunResult& run : sim.runs) {
+        cell.diverged_runs += run.diverged;
+        cell.runs_L_increased += run.first_L_increase >= 0;
+        cell.max_final_norm = std::max(cell.max_final_norm, run.final_norm);
+      }
       if (const auto p = PaperTableValue(job.method, job.delta, job.ebar, job.qbar)) {
         cell.has_paper = true, cell.paper_M = p->M, cell.paper_D = p->D;
       }
-      if (options.keep_curves) cell.times = sim.times, cell.mean_norm = sim.mean_norm, cell.std_norm = sim.std_norm;
+      if (options.keep_curves) {
+        cell.times = sim.times, cell.mean_norm = sim.mean_norm, cell.std_norm = sim.std_norm;
+        cell.mean_of_norms = sim.mean_of_norms, cell.std_of_norms = sim.std_of_norms;
+      }
       if (j == 0) result.integrator = sim.integrator;
       const int d = ++done;
       if (options.progress)
@@ -238,6 +354,67 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
   result.claims = EvaluateClaims(result.cells);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+SetupFit MeasureFit(const ReproduceSetup& setup, const std::vector<ReproduceCell>& cells) {
+  SetupFit fit;
+  fit.setup = setup;
+  std::vector<double> em, ed;
+  for (const ReproduceCell& c : cells) {
+    if (!c.has_paper || !(c.paper_M > 0) || !(c.paper_D > 0)) continue;
+    em.push_back(std::abs(c.M - c.paper_M) / c.paper_M);
+    ed.push_back(std::abs(c.D - c.paper_D) / c.paper_D);
+  }
+  fit.cells = static_cast<int>(em.size());
+  fit.median_rel_error_M = Median(em);
+  fit.median_rel_error_D = Median(ed);
+  fit.score = fit.median_rel_error_M + fit.median_rel_error_D;
+  for (const Claim& c : EvaluateClaims(cells)) {
+    ++fit.claims;
+    fit.claims_holding += c.ours_holds;
+    fit.claims_agreeing += c.ours_holds == c.paper_holds;
+    fit.claim_cells_holding += c.ours_count;
+    fit.claim_cells += c.of;
+  }
+  return fit;
+}
+
+std::vector<SetupFit> FitSetups(const FitOptions& options) {
+  if (options.horizons.empty()) throw bounds::UsageError("the fit needs at least one horizon");
+  const double longest = *std::max_element(options.horizons.begin(), options.horizons.end());
+  std::vector<SetupFit> fits;
+  for (InitialKind initial : options.initials)
+    for (bool sphere : options.noise_on_sphere) {
+      ReproduceOptions ro = options.base;
+      ro.setup = ReproduceSetup{};
+      ro.setup.initial = initial;
+      ro.setup.T = longest;
+      ro.setup.noise_on_sphere = sphere;
+      ro.keep_curves = true;
+      ro.progress = nullptr;
+      const ReproduceResult grid = Reproduce(ro);
+      for (double T : options.horizons)
+        for (MetricMean mean : options.means)
+          for (MetricTime time : options.times) {
+            ReproduceSetup setup = ro.setup;
+            setup.T = T;
+            setup.metric = {mean, time};
+            setup.name = CanonicalSetupName(setup);
+            setup.description = "candidate setup " + setup.name;
+            std::vector<ReproduceCell> cells = grid.cells;
+            for (ReproduceCell& c : cells) {
+              const MetricValue v = EvaluateMetric(c.mean_norm, c.std_norm, c.mean_of_norms,
+                                                   c.std_of_norms, setup.metric, T, c.delta);
+              c.M = v.M, c.D = v.D;
+            }
+            fits.push_back(MeasureFit(setup, cells));
+          }
+    }
+  std::stable_sort(fits.begin(), fits.end(), [](const SetupFit& a, const SetupFit& b) {
+    if (a.score != b.score) return a.score < b.score;
+    return a.claims_holding > b.claims_holding;
+  });
+  return fits;
 }
 
 }  // namespace fbv::verify

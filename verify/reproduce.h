@@ -14,12 +14,48 @@
 
 namespace fbv::verify {
 
+/// Where the runs of a cell start.
+enum class InitialKind {
+  kRandom,  ///< `runs` seeded states of norm S (docs/theory.md 6.3; state 0 the paper's)
+  kFixed,   ///< every run from one state (x0, or the paper's state)
+};
+
+/// "random" | "fixed".
+std::string InitialKindName(InitialKind kind);
+/// Parses InitialKindName's names; throws bounds::UsageError otherwise.
+InitialKind ParseInitialKind(const std::string& name);
+
+/// The choices the paper leaves out (docs/reproduction.md): initial states, horizon, metric
+/// definition, noise model. A named setup fixes them all.
+struct ReproduceSetup {
+  std::string name = "documented";
+  std::string description;
+  InitialKind initial = InitialKind::kRandom;
+  Vec x0;             ///< kFixed: the state (empty: the paper's state of the problem)
+  double T = 20.0;    ///< horizon t_f
+  MetricDefinition metric;
+  bool noise_on_sphere = false;
+};
+
+/// The setup's canonical name "INITIAL/T<T>/MEAN/TIME/NOISE", e.g.
+/// "random/T20/norm-of-mean/final/ball" (the documented default); x0 is not part of it.
+std::string CanonicalSetupName(const ReproduceSetup& setup);
+
+/// The named setups of docs/reproduction.md: "documented" (docs/theory.md 6.3, the default),
+/// "paper-state" (the documented one, all runs from the paper's state) and "fitted" (the setup that
+/// fits the paper's Tables 3/4 best, see FitSetups), in this order.
+std::vector<ReproduceSetup> NamedSetups();
+
+/// A setup by alias (NamedSetups) or by canonical name (CanonicalSetupName). Throws
+/// bounds::UsageError listing the aliases otherwise.
+ReproduceSetup SetupByName(const std::string& name);
+
 /// Options of the reproduction.
 struct ReproduceOptions {
   std::string problem = "endi";
   std::vector<double> deltas{0.5, 0.25};
   std::vector<double> noise_levels{0.0, 0.01, 0.1, 1.0};  ///< used for ebar and qbar
-  double T = 20.0;
+  ReproduceSetup setup;  ///< initial states, horizon, metrics, noise (default: "documented")
   int runs = 20;
   std::uint64_t seed = 1;
   double r = 0.1;
@@ -39,7 +75,11 @@ struct ReproduceCell {
   bool has_paper = false;
   double paper_M = 0, paper_D = 0;
   double seconds_per_run = 0;
+  int diverged_runs = 0;        ///< runs that left ||x|| <= 1e6
+  int runs_L_increased = 0;     ///< runs in which L rose over some sampling interval
+  double max_final_norm = 0;    ///< the largest ||x^i(T)|| of the cell
   std::vector<double> times, mean_norm, std_norm;  ///< curves (when keep_curves)
+  std::vector<double> mean_of_norms, std_of_norms; ///< the mean-of-norms curves (when keep_curves)
 };
 
 /// One entry of Table 2.
@@ -62,6 +102,7 @@ struct Claim {
 
 /// The reproduction's result.
 struct ReproduceResult {
+  ReproduceSetup setup;  ///< the setup that produced every cell
   std::vector<ReproduceCell> cells;
   std::vector<Table2Row> table2;
   std::vector<Claim> claims;
@@ -73,6 +114,37 @@ struct ReproduceResult {
 /// Runs the grid. `progress` (may be empty) is called after each cell with (done, total).
 ReproduceResult Reproduce(const ReproduceOptions& options,
                           const std::function<void(int, int)>& progress = {});
+
+/// The distance between our Tables 3/4 under one setup and the paper's.
+struct SetupFit {
+  ReproduceSetup setup;
+  int cells = 0;                       ///< cells compared (with a paper value)
+  double median_rel_error_M = 0;       ///< median over the cells of |M - M_paper| / M_paper
+  double median_rel_error_D = 0;       ///< the same for D
+  double score = 0;                    ///< median_rel_error_M + median_rel_error_D (lower fits better)
+  int claims_holding = 0;              ///< the paper's claims that hold in every cell on ours
+  int claims_agreeing = 0;             ///< claims where ours_holds == paper_holds
+  int claim_cells_holding = 0, claim_cells = 0;  ///< summed over the claims (cells where it holds)
+  int claims = 0;
+};
+
+/// Options of FitSetups: the candidates are every combination of these.
+struct FitOptions {
+  ReproduceOptions base;  ///< grid, runs, seed, r, alpha, threads (its setup is ignored)
+  std::vector<InitialKind> initials{InitialKind::kRandom, InitialKind::kFixed};
+  std::vector<double> horizons{10, 20, 40, 80};
+  std::vector<MetricMean> means{MetricMean::kNormOfMean, MetricMean::kMeanOfNorms};
+  std::vector<MetricTime> times{MetricTime::kFinal, MetricTime::kTimeAverage};
+  std::vector<bool> noise_on_sphere{false, true};
+};
+
+/// The fit of every candidate setup, best (lowest score, then most claims) first. One grid is
+/// simulated per (initial, noise) up to the longest horizon; the shorter horizons and the metric
+/// variants are read from the same runs (the noise depends only on (seed, run, step)).
+std::vector<SetupFit> FitSetups(const FitOptions& options);
+
+/// The distance of `cells` (M and D already under the setup) to the paper (exposed for tests).
+SetupFit MeasureFit(const ReproduceSetup& setup, const std::vector<ReproduceCell>& cells);
 
 /// Evaluates the seed's qualitative claims on the cells (exposed for tests).
 std::vector<Claim> EvaluateClaims(const std::vector<ReproduceCell>& cells);

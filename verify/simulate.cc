@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "bounds/errors.h"
+#include "verify/endi_obc.h"
 
 namespace fbv::verify {
 
@@ -38,6 +40,7 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
   result.samples.reserve(steps + 1);
   Vec x = x0;
   result.samples.push_back(x);
+  result.L.push_back(problem.L(x));
   result.max_norm = x.norm();
   for (int k = 0; k < steps; ++k) {
     const Vec e = opt.ebar * NoiseSample(n, opt.seed, run, k, 0, opt.noise_on_sphere);
@@ -50,6 +53,9 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
       result.diverged = true;
       break;
     }
+    result.L.push_back(problem.L(x));
+    if (result.first_L_increase < 0 && result.L[k + 1] > result.L[k] * (1 + 1e-9) + 1e-12)
+      result.first_L_increase = k;
   }
   result.final_norm = x.norm();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -57,6 +63,77 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
 }
 
 }  // namespace
+
+std::string MetricMeanName(MetricMean mean) {
+  return mean == MetricMean::kNormOfMean ? "norm-of-mean" : "mean-of-norms";
+}
+
+std::string MetricTimeName(MetricTime time) {
+  return time == MetricTime::kFinal ? "final" : "time-average";
+}
+
+MetricMean ParseMetricMean(const std::string& name) {
+  if (name == "norm-of-mean") return MetricMean::kNormOfMean;
+  if (name == "mean-of-norms") return MetricMean::kMeanOfNorms;
+  throw bounds::UsageError("--metric-mean must be norm-of-mean or mean-of-norms, not '" + name + "'");
+}
+
+MetricTime ParseMetricTime(const std::string& name) {
+  if (name == "final") return MetricTime::kFinal;
+  if (name == "time-average") return MetricTime::kTimeAverage;
+  throw bounds::UsageError("--metric-time must be final or time-average, not '" + name + "'");
+}
+
+MetricValue EvaluateMetric(const std::vector<double>& norm_of_mean, const std::vector<double>& std_norm,
+                           const std::vector<double>& mean_of_norms,
+                           const std::vector<double>& std_of_norms, const MetricDefinition& metric,
+                           double T, double delta) {
+  const bool of_mean = metric.mean == MetricMean::kNormOfMean;
+  const std::vector<double>& m = of_mean ? norm_of_mean : mean_of_norms;
+  const std::vector<double>& d = of_mean ? std_norm : std_of_norms;
+  const long steps = std::llround(T / delta);
+  if (steps < 0 || static_cast<size_t>(steps) >= m.size() || static_cast<size_t>(steps) >= d.size())
+    throw bounds::UsageError("metric horizon T = " + std::to_string(T) +
+                             " exceeds the simulated curves");
+  if (metric.time == MetricTime::kFinal) return {m[steps], d[steps]};
+  MetricValue v;
+  for (long k = 0; k <= steps; ++k) v.M += m[k], v.D += d[k];
+  v.M /= static_cast<double>(steps + 1);
+  v.D /= static_cast<double>(steps + 1);
+  return v;
+}
+
+std::optional<Vec> PaperInitialState(const bounds::Problem& problem) {
+  if (!IsEndiProblem(problem)) return std::nullopt;
+  Vec x(5);
+  x << -1.0, 0.5, 0.2, 0.1, 0.1;
+  return x;
+}
+
+Vec ParseState(const std::string& text, int n, const std::string& option) {
+  std::string spaced = text;
+  for (char& c : spaced)
+    if (c == ',') c = ' ';
+  std::istringstream in(spaced);
+  std::vector<double> values;
+  std::string token;
+  while (in >> token) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(v))
+      throw bounds::UsageError(option + ": '" + token + "' is not a finite number");
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != n)
+    throw bounds::UsageError(option + ": expected " + std::to_string(n) + " components, got " +
+                             std::to_string(values.size()));
+  return Eigen::Map<const Vec>(values.data(), n);
+}
 
 std::vector<Vec> InitialStates(int n, double S, int count, std::uint64_t seed) {
   std::mt19937_64 rng(SplitMix(seed ^ 0x1a2b3c4dULL));
@@ -151,22 +228,31 @@ SimulationResult Simulate(const bounds::Problem& problem, const SimulationOption
   result.seconds_per_run = total_seconds / opt.runs;
   for (int k = 0; k <= steps; ++k) {
     Vec mean = Vec::Zero(n), sq = Vec::Zero(n);
+    double norm_sum = 0, norm_sq = 0;
     for (const RunResult& r : result.runs) {
       const Vec& x = r.samples[std::min<size_t>(k, r.samples.size() - 1)];
       mean += x;
+      norm_sum += x.norm();
     }
     mean /= opt.runs;
+    const double mean_norm = norm_sum / opt.runs;
     for (const RunResult& r : result.runs) {
       const Vec& x = r.samples[std::min<size_t>(k, r.samples.size() - 1)];
       sq += (x - mean).cwiseAbs2();
+      norm_sq += (x.norm() - mean_norm) * (x.norm() - mean_norm);
     }
     const Vec std_dev = opt.runs > 1 ? Vec((sq / (opt.runs - 1)).cwiseSqrt()) : Vec::Zero(n);
     result.times.push_back(k * opt.controller.delta);
     result.mean_norm.push_back(mean.norm());
     result.std_norm.push_back(std_dev.norm());
+    result.mean_of_norms.push_back(mean_norm);
+    result.std_of_norms.push_back(opt.runs > 1 ? std::sqrt(norm_sq / (opt.runs - 1)) : 0.0);
   }
-  result.M = result.mean_norm.back();
-  result.D = result.std_norm.back();
+  const MetricValue mv = EvaluateMetric(result.mean_norm, result.std_norm, result.mean_of_norms,
+                                        result.std_of_norms, opt.metric, steps * opt.controller.delta,
+                                        opt.controller.delta);
+  result.M = mv.M;
+  result.D = mv.D;
   return result;
 }
 

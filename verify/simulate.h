@@ -7,11 +7,13 @@
 /// Between samples the flow is exact where the problem has one (ENDI, docs/theory.md 6.4), else
 /// Boost.Odeint's Dormand-Prince 5(4) restarted at every sampling instant (tolerance 1e-10).
 ///
-/// Metrics (docs/theory.md 6.3 [C]): M = ||mean_i x^i(t_f)||, D = ||std_i x^i(t_f)|| (component-wise
-/// sample standard deviation with N - 1, then the Euclidean norm), plus both as curves over the
-/// sampling instants.
+/// Metrics (docs/theory.md 6.3 [C]): by default M = ||mean_i x^i(t_f)||, D = ||std_i x^i(t_f)||
+/// (component-wise sample standard deviation with N - 1, then the Euclidean norm); the alternatives
+/// of docs/reproduction.md (mean and std of the norms ||x^i||; time average over the sampling
+/// instants instead of the final time) are computed from the same runs. All four curves are kept.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,33 @@ inline constexpr double kOdeintTolerance = 1e-10;
 /// How the flow between samples is computed.
 enum class Integrator { kAuto, kExact, kOdeint };
 
+/// Which statistic over the runs M and D are (docs/reproduction.md).
+enum class MetricMean {
+  kNormOfMean,   ///< M = ||mean_i x^i||, D = ||std_i x^i|| (component-wise std, then the norm)
+  kMeanOfNorms,  ///< M = mean_i ||x^i||, D = std_i ||x^i||
+};
+
+/// At which time M and D are read (docs/reproduction.md).
+enum class MetricTime {
+  kFinal,        ///< at t_f = T
+  kTimeAverage,  ///< the mean over the sampling instants 0, delta, ..., T
+};
+
+/// The definition of M and D of Tables 3/4 (the paper leaves it unstated).
+struct MetricDefinition {
+  MetricMean mean = MetricMean::kNormOfMean;
+  MetricTime time = MetricTime::kFinal;
+};
+
+/// "norm-of-mean" | "mean-of-norms".
+std::string MetricMeanName(MetricMean mean);
+/// "final" | "time-average".
+std::string MetricTimeName(MetricTime time);
+/// Parses MetricMeanName's names; throws bounds::UsageError otherwise.
+MetricMean ParseMetricMean(const std::string& name);
+/// Parses MetricTimeName's names; throws bounds::UsageError otherwise.
+MetricTime ParseMetricTime(const std::string& name);
+
 /// One simulation campaign (one method, one delta, one (ebar, qbar)).
 struct SimulationOptions {
   Method method = Method::kObc;
@@ -41,6 +70,7 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kAuto;
   int threads = 1;               ///< parallel runs (forced to 1 for the Ipopt path)
   std::vector<Vec> initial_states;  ///< when non-empty, used instead of generated ones
+  MetricDefinition metric;          ///< what M and D are (default: docs/theory.md 6.3)
   /// Optional progress reporter (not owned): Advance() after each run, from the run's thread.
   /// The caller sets the phase (SetPhase("simulate", runs, "runs")).
   bounds::Progress* progress = nullptr;
@@ -51,6 +81,10 @@ struct RunResult {
   std::vector<Vec> samples;  ///< x(k delta), k = 0 .. steps
   double final_norm = 0.0;
   double max_norm = 0.0;
+  std::vector<double> L;     ///< L(x(k delta)) at the samples (the CLF along the run)
+  /// First k with L(x((k+1) delta)) > L(x(k delta)) * (1 + 1e-9) + 1e-12, or -1: where the CLF
+  /// first fails to decrease over a sampling interval.
+  int first_L_increase = -1;
   double seconds = 0.0;      ///< wall time of this run
   bool diverged = false;     ///< left ||x|| <= 1e6 or became non-finite (then stopped)
 };
@@ -63,9 +97,29 @@ struct SimulationResult {
   std::vector<double> times;      ///< k delta
   std::vector<double> mean_norm;  ///< ||mean_i x^i(t)|| at each sampling instant
   std::vector<double> std_norm;   ///< ||std_i x^i(t)||
+  std::vector<double> mean_of_norms;  ///< mean_i ||x^i(t)||
+  std::vector<double> std_of_norms;   ///< std_i ||x^i(t)|| (N - 1)
   std::vector<RunResult> runs;
   std::string integrator;         ///< "exact" or "odeint-dopri5"
 };
+
+/// M and D of `metric` read from the curves of `result` over [0, T] (T <= the simulated horizon;
+/// the curves are sampled every `delta`). Throws bounds::UsageError when T exceeds the curves.
+struct MetricValue {
+  double M = 0.0, D = 0.0;
+};
+MetricValue EvaluateMetric(const std::vector<double>& norm_of_mean, const std::vector<double>& std_norm,
+                           const std::vector<double>& mean_of_norms,
+                           const std::vector<double>& std_of_norms, const MetricDefinition& metric,
+                           double T, double delta);
+
+/// The paper's initial state (-1, 0.5, 0.2, 0.1, 0.1) for ENDI (docs/theory.md 6.3), which
+/// defines S; nullopt for other problems.
+std::optional<Vec> PaperInitialState(const bounds::Problem& problem);
+
+/// Parses "x1,...,xn" (commas and/or spaces) into a state of dimension n. Throws
+/// bounds::UsageError naming the option on a bad number or a wrong dimension.
+Vec ParseState(const std::string& text, int n, const std::string& option);
 
 /// The `count` initial states of norm S for a problem of dimension n: x0^i = S g_i / ||g_i|| with
 /// g_i ~ N(0, I) from `seed` (docs/theory.md 6.3 [C], the same for every method). For ENDI (n = 5)
