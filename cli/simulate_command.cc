@@ -28,8 +28,12 @@ struct SimulateCliOptions {
   std::string solver = "structured";
   std::string noise = "ball";
   std::string integrator = "auto";
+  std::string initial = "random";
+  std::string x0;  ///< "x1,...,xn"; implies --initial fixed
+  std::string metric_mean = "norm-of-mean", metric_time = "final";
   std::string json_path, report_path;
   bool quiet = false;
+  bool initial_given = false;
 };
 
 int RunSimulate(const SimulateCliOptions& o) {
@@ -52,6 +56,23 @@ int RunSimulate(const SimulateCliOptions& o) {
   so.ebar = o.ebar, so.qbar = o.qbar, so.T = o.T, so.runs = o.runs, so.seed = o.seed;
   so.S = o.S > 0 ? o.S : problem->defaults().S;
   so.threads = o.threads;
+  so.metric = {verify::ParseMetricMean(o.metric_mean), verify::ParseMetricTime(o.metric_time)};
+  if (o.initial != "random" && o.initial != "fixed")
+    throw bounds::UsageError("--initial must be random or fixed, not '" + o.initial + "'");
+  if (!o.x0.empty() && o.initial_given && o.initial == "random")
+    throw bounds::UsageError("--x0 gives one initial state for every run: it needs --initial fixed");
+  if (!o.x0.empty() || o.initial == "fixed") {
+    verify::Vec x0;
+    if (!o.x0.empty()) {
+      x0 = verify::ParseState(o.x0, problem->n(), "--x0");
+    } else if (const auto paper = verify::PaperInitialState(*problem)) {
+      x0 = *paper;
+    } else {
+      throw bounds::UsageError("--initial fixed needs --x0 for problem '" + problem->name() +
+                               "' (no paper state)");
+    }
+    so.initial_states.assign(static_cast<std::size_t>(std::max(1, so.runs)), x0);
+  }
   bounds::Progress progress({.quiet = o.quiet});
   progress.SetPhase("simulate", static_cast<std::uint64_t>(std::max(0, so.runs)), "runs");
   so.progress = &progress;
@@ -94,6 +115,15 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--solver", o->solver, "structured | ipopt (default structured)");
   sub->add_option("--noise", o->noise, "ball | sphere: where e_k, q_k are drawn (default ball)");
   sub->add_option("--integrator", o->integrator, "auto | exact | odeint (default auto)");
+  sub->add_option("--initial", o->initial,
+                  "random | fixed: runs from seeded states of norm S, or all from one state "
+                  "(--x0, else the paper's) (default random)")
+      ->each([o](const std::string&) { o->initial_given = true; });
+  sub->add_option("--x0", o->x0, "\"x1,...,xn\": every run from this state (implies --initial fixed)");
+  sub->add_option("--metric-mean", o->metric_mean,
+                  "norm-of-mean | mean-of-norms: M = |mean x| or mean |x| (default norm-of-mean)");
+  sub->add_option("--metric-time", o->metric_time,
+                  "final | time-average: M, D at T or averaged over the samples (default final)");
   sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");

@@ -284,7 +284,7 @@ const std::set<std::string>& RenderedTopLevelKeys() {
       "quantities", "bounds", "errata", "decay_samples", "counterexample", "checks", "M", "D",
       "seconds_per_run", "runs", "curves", "cells", "table2", "claims", "provenance", "certified",
       "findings", "problems", "find_S", "constants", "summary", "decay_samples_note", "wall_seconds",
-      "threads", "integrator"};
+      "threads", "integrator", "setup", "fit"};
   return keys;
 }
 
@@ -1001,17 +1001,14 @@ std::string HtmlSimulationSection(const json& doc) {
   return Section("simulation", "Simulation", body);
 }
 
-std::string HtmlReproductionSection(const json& doc) {
-  const json* cells = Find(doc, "cells");
-  const json* table2 = Find(doc, "table2");
-  const json* claims = Find(doc, "claims");
+/// The seed's Tables 3/4 layout for `cells`: per (method, delta) a grid ē (rows, descending) × q̄
+/// (columns, descending) of ours / paper; `groups` and `order` receive the grouping.
+std::string ReproductionGridTables(
+    const json& cells, std::map<std::pair<std::string, std::string>, std::vector<const json*>>& groups,
+    std::vector<std::pair<std::string, std::string>>& order) {
   std::string body;
-  if (cells && cells->is_array() && !cells->empty()) {
-    // Group by (method, delta); inside, a grid ē (rows, descending) × q̄ (columns, descending),
-    // as in the seed's Tables 3 and 4.
-    std::map<std::pair<std::string, std::string>, std::vector<const json*>> groups;
-    std::vector<std::pair<std::string, std::string>> order;
-    for (const json& c : *cells) {
+  {
+    for (const json& c : cells) {
       if (!c.is_object()) continue;
       const std::string m = c.contains("method") ? FormatScalar(c["method"]) : "";
       const std::string d = c.contains("delta") ? FormatScalar(c["delta"]) : "";
@@ -1019,9 +1016,6 @@ std::string HtmlReproductionSection(const json& doc) {
       if (!groups.count(key)) order.push_back(key);
       groups[key].push_back(&c);
     }
-    body += "<p>Final-time statistics over the runs, ours beside the paper's (Tables 3 and 4). "
-            "M = ‖mean of x<sup>i</sup>(t<sub>f</sub>)‖, D = ‖std of x<sup>i</sup>(t<sub>f</sub>)‖; "
-            "cells read <i>ours</i> / <span class=\"paper\">paper</span>.</p>\n";
     for (const auto& key : order) {
       const auto& rows = groups[key];
       std::vector<double> es, qs;
@@ -1062,6 +1056,34 @@ std::string HtmlReproductionSection(const json& doc) {
         body += "</tbody></table>\n";
       }
     }
+  }
+  return body;
+}
+
+/// One line naming the setup that produced a table (docs/reproduction.md).
+std::string SetupLine(const json* setup) {
+  if (!setup || !setup->is_object()) return "";
+  std::string text = "<p class=\"setup\">Setup <b>" +
+                     EscapeHtml(setup->contains("name") ? FormatScalar((*setup)["name"]) : "?") + "</b>";
+  if (setup->contains("canonical")) text += " (<code>" + EscapeHtml(FormatScalar((*setup)["canonical"])) + "</code>)";
+  if (setup->contains("description")) text += ": " + EscapeHtml(FormatScalar((*setup)["description"]));
+  return text + ".</p>\n";
+}
+
+std::string HtmlReproductionSection(const json& doc) {
+  const json* cells = Find(doc, "cells");
+  const json* table2 = Find(doc, "table2");
+  const json* claims = Find(doc, "claims");
+  std::string body;
+  std::map<std::pair<std::string, std::string>, std::vector<const json*>> groups;
+  std::vector<std::pair<std::string, std::string>> order;
+  if (cells && cells->is_array() && !cells->empty()) {
+    body += SetupLine(Find(doc, "setup"));
+    body += "<p>Statistics over the runs, ours beside the paper's (Tables 3 and 4), with M and D as "
+            "the setup defines them (default: M = ‖mean of x<sup>i</sup>(t<sub>f</sub>)‖, "
+            "D = ‖std of x<sup>i</sup>(t<sub>f</sub>)‖); cells read <i>ours</i> / "
+            "<span class=\"paper\">paper</span>.</p>\n";
+    body += ReproductionGridTables(*cells, groups, order);
     // Figures 4 and 5: per (method, delta), the curves of every (ebar, qbar) cell.
     int figure = 0;
     for (const auto& key : order) {
@@ -1089,6 +1111,24 @@ std::string HtmlReproductionSection(const json& doc) {
             TableOfObjects(*claims, {"id", "statement", "claim", "cells", "ours_holds_in", "paper_holds_in", "ours_holds", "paper_holds", "holds", "evidence"});
   } else if (claims && !claims->is_null()) {
     body += "<h3>Claims of the paper</h3>\n" + HtmlJsonValue(*claims, 1);
+  }
+  if (const json* fit = Find(doc, "fit"); fit && fit->is_object()) {
+    body += "<h3>Fit of the candidate setups to the paper's Tables 3/4</h3>\n";
+    if (const json* note = Find(*fit, "note")) body += "<p>" + EscapeHtml(FormatScalar(*note)) + ".</p>\n";
+    if (const json* candidates = Find(*fit, "candidates"); candidates && candidates->is_array()) {
+      json top = json::array();
+      for (std::size_t i = 0; i < candidates->size() && i < 16; ++i) top.push_back((*candidates)[i]);
+      body += TableOfObjects(top, {"setup", "median_rel_error_M", "median_rel_error_D", "score",
+                                   "claims_holding", "claims_agreeing", "claims", "cells"});
+      if (candidates->size() > 16)
+        body += "<p>" + std::to_string(candidates->size() - 16) + " more candidates in the JSON.</p>\n";
+    }
+    if (const json* best = Find(*fit, "best_cells"); best && best->is_array() && !best->empty()) {
+      body += "<h3>Tables 3/4 under the best-fitting setup</h3>\n" + SetupLine(Find(*fit, "best_setup"));
+      std::map<std::pair<std::string, std::string>, std::vector<const json*>> best_groups;
+      std::vector<std::pair<std::string, std::string>> best_order;
+      body += ReproductionGridTables(*best, best_groups, best_order);
+    }
   }
   if (body.empty()) return "";
   return Section("reproduction", "Reproduction of the case study", body);

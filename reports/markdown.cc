@@ -305,15 +305,40 @@ std::string RenderMarkdown(const json& result) {
     if (!sim.empty()) out += "## Simulation\n\n" + sim + "\n";
   }
 
-  if (const json* cells = Find(doc, "cells"); cells && cells->is_array() && !cells->empty()) {
-    out += "## Reproduction (ours beside the paper's Tables 3 and 4)\n\n" +
-           Header({"method", "δ", "ē", "q̄", "M", "paper M", "D", "paper D"});
-    for (const json& c : *cells) {
+  const auto setup_line = [](const json* setup) -> std::string {
+    if (!setup || !setup->is_object()) return "";
+    auto get = [&](const char* k) { return setup->contains(k) ? MdScalar((*setup)[k]) : std::string("?"); };
+    return "Setup **" + get("name") + "** (`" + get("canonical") + "`): " + get("description") + ".\n\n";
+  };
+  const auto cell_table = [](const json& cells) {
+    std::string t = Header({"method", "δ", "ē", "q̄", "M", "paper M", "D", "paper D"});
+    for (const json& c : cells) {
       auto get = [&](const char* k) { return c.is_object() && c.contains(k) ? MdScalar(c[k]) : ""; };
-      out += Row({get("method"), get("delta"), get("ebar"), get("qbar"), get("M"), get("paper_M"),
-                  get("D"), get("paper_D")});
+      t += Row({get("method"), get("delta"), get("ebar"), get("qbar"), get("M"), get("paper_M"),
+                get("D"), get("paper_D")});
     }
-    out += "\n";
+    return t + "\n";
+  };
+  if (const json* cells = Find(doc, "cells"); cells && cells->is_array() && !cells->empty()) {
+    out += "## Reproduction (ours beside the paper's Tables 3 and 4)\n\n" + setup_line(Find(doc, "setup")) +
+           cell_table(*cells);
+  }
+  if (const json* fit = Find(doc, "fit"); fit && fit->is_object()) {
+    out += "### Fit of the candidate setups to the paper's Tables 3/4\n\n";
+    if (const json* note = Find(*fit, "note")) out += MdScalar(*note) + ".\n\n";
+    if (const json* candidates = Find(*fit, "candidates"); candidates && candidates->is_array()) {
+      out += Header({"setup", "median rel. error M", "median rel. error D", "score", "claims holding"});
+      for (std::size_t i = 0; i < candidates->size() && i < 16; ++i) {
+        const json& c = (*candidates)[i];
+        auto get = [&](const char* k) { return c.is_object() && c.contains(k) ? MdScalar(c[k]) : ""; };
+        out += Row({get("setup"), get("median_rel_error_M"), get("median_rel_error_D"), get("score"),
+                    get("claims_holding") + " of " + get("claims")});
+      }
+      out += "\n";
+    }
+    if (const json* best = Find(*fit, "best_cells"); best && best->is_array() && !best->empty())
+      out += "### Tables 3/4 under the best-fitting setup\n\n" + setup_line(Find(*fit, "best_setup")) +
+             cell_table(*best);
   }
   for (const char* k : {"table2", "claims"}) {
     const json* v = Find(doc, k);

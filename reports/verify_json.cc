@@ -1,5 +1,6 @@
 #include "reports/verify_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -26,8 +27,52 @@ json Series(const std::vector<double>& v) {
   return a;
 }
 
+json SamplesJson(const std::vector<verify::Vec>& samples) {
+  json a = json::array();
+  for (const verify::Vec& x : samples) a.push_back(VecJson(x));
+  return a;
+}
+
 json ControllerJson(const verify::ControllerParams& c) {
   return {{"delta", c.delta}, {"r", c.r}, {"alpha", c.alpha}, {"solver", verify::SolverPathName(c.path)}};
+}
+
+json SetupJson(const verify::ReproduceSetup& s) {
+  return {{"name", s.name}, {"canonical", verify::CanonicalSetupName(s)},
+          {"description", s.description}, {"initial", verify::InitialKindName(s.initial)},
+          {"x0", s.x0.size() > 0 ? VecJson(s.x0) : json("paper state")}, {"T", s.T},
+          {"metric_mean", verify::MetricMeanName(s.metric.mean)},
+          {"metric_time", verify::MetricTimeName(s.metric.time)},
+          {"noise", s.noise_on_sphere ? "sphere" : "ball"}};
+}
+
+json CellsJson(const std::vector<verify::ReproduceCell>& cells) {
+  json out = json::array();
+  for (const verify::ReproduceCell& c : cells) {
+    json cell = {{"method", verify::MethodName(c.method)}, {"delta", c.delta}, {"ebar", c.ebar},
+                 {"qbar", c.qbar}, {"M", Num(c.M)}, {"D", Num(c.D)},
+                 {"paper_M", c.has_paper ? Num(c.paper_M) : json(nullptr)},
+                 {"paper_D", c.has_paper ? Num(c.paper_D) : json(nullptr)},
+                 {"seconds_per_run", c.seconds_per_run}, {"diverged_runs", c.diverged_runs},
+                 {"runs_L_increased", c.runs_L_increased}, {"max_final_norm", Num(c.max_final_norm)}};
+    if (!c.times.empty()) {
+      cell["curves"] = {{"t", Series(c.times)}, {"mean_norm", Series(c.mean_norm)}, {"std_norm", Series(c.std_norm)}};
+      if (!c.mean_of_norms.empty())
+        cell["curves"]["mean_of_norms"] = Series(c.mean_of_norms), cell["curves"]["std_of_norms"] = Series(c.std_of_norms);
+    }
+    out.push_back(cell);
+  }
+  return out;
+}
+
+json ClaimsJson(const std::vector<verify::Claim>& claims) {
+  json out = json::array();
+  for (const verify::Claim& c : claims)
+    out.push_back({{"id", c.id}, {"statement", c.statement}, {"cells", c.of},
+                   {"ours_holds_in", c.ours_count}, {"paper_holds_in", c.paper_count},
+                   {"ours_holds", c.ours_holds}, {"paper_holds", c.paper_holds},
+                   {"evidence", c.evidence}});
+  return out;
 }
 
 }  // namespace
@@ -92,6 +137,9 @@ json SimulateToJson(const std::string& problem, const verify::SimulationOptions&
   json params = ControllerJson(o.controller);
   params["ebar"] = o.ebar, params["qbar"] = o.qbar, params["T"] = o.T, params["runs"] = o.runs;
   params["seed"] = o.seed, params["S"] = o.S, params["noise"] = o.noise_on_sphere ? "sphere" : "ball";
+  params["initial"] = o.initial_states.empty() ? "random" : "given";
+  params["metric_mean"] = verify::MetricMeanName(o.metric.mean);
+  params["metric_time"] = verify::MetricTimeName(o.metric.time);
   doc["parameters"] = params;
   doc["M"] = Num(r.M);
   doc["D"] = Num(r.D);
@@ -101,9 +149,13 @@ json SimulateToJson(const std::string& problem, const verify::SimulationOptions&
   for (const verify::RunResult& run : r.runs)
     runs.push_back({{"final_norm", Num(run.final_norm)}, {"max_norm", Num(run.max_norm)},
                     {"seconds", run.seconds}, {"diverged", run.diverged},
-                    {"x0", VecJson(run.samples.front())}, {"x_final", VecJson(run.samples.back())}});
+                    {"x0", VecJson(run.samples.front())}, {"x_final", VecJson(run.samples.back())},
+                    {"first_L_increase", run.first_L_increase},
+                    {"L_max", Num(run.L.empty() ? 0.0 : *std::max_element(run.L.begin(), run.L.end()))},
+                    {"L", Series(run.L)}, {"samples", SamplesJson(run.samples)}});
   doc["runs"] = runs;
-  doc["curves"] = {{"t", Series(r.times)}, {"mean_norm", Series(r.mean_norm)}, {"std_norm", Series(r.std_norm)}};
+  doc["curves"] = {{"t", Series(r.times)}, {"mean_norm", Series(r.mean_norm)}, {"std_norm", Series(r.std_norm)},
+                   {"mean_of_norms", Series(r.mean_of_norms)}, {"std_of_norms", Series(r.std_of_norms)}};
   Provenance full = pv;
   if (!full.seeds.contains("initial_states_and_noise")) full.seeds["initial_states_and_noise"] = o.seed;
   if (r.integrator != "exact") full.tolerances["odeint_abs_rel"] = verify::kOdeintTolerance;
@@ -116,45 +168,52 @@ json SimulateToJson(const std::string& problem, const verify::SimulationOptions&
 }
 
 json ReproduceToJson(const verify::ReproduceOptions& o, const verify::ReproduceResult& r,
-                     const Provenance& pv) {
+                     const Provenance& pv, const ReproduceFitReport* fit) {
   json doc = {{"command", "reproduce"}, {"schema_version", 1}, {"problem", o.problem}};
-  doc["parameters"] = {{"T", o.T}, {"runs", o.runs}, {"seed", o.seed}, {"r", o.r}, {"alpha", o.alpha},
+  const verify::ReproduceSetup& s = r.setup;
+  const bool mean_of_norms = s.metric.mean == verify::MetricMean::kMeanOfNorms;
+  const std::string at = s.metric.time == verify::MetricTime::kFinal ? "(T)" : "(t) averaged over the samples";
+  doc["parameters"] = {{"T", s.T}, {"runs", o.runs}, {"seed", o.seed}, {"r", o.r}, {"alpha", o.alpha},
                        {"deltas", o.deltas}, {"noise_levels", o.noise_levels},
-                       {"noise", "uniform in the ball, i.i.d. per sample, same for every method"},
-                       {"initial_states", "S g/|g|, g ~ N(0, I) seeded; state 0 = (-1, 0.5, 0.2, 0.1, 0.1)"},
-                       {"metrics", "M = |mean_i x^i(T)|, D = |std_i x^i(T)| (docs/theory.md 6.3)"},
+                       {"noise", std::string("uniform ") + (s.noise_on_sphere ? "on the sphere" : "in the ball") +
+                                     ", i.i.d. per sample, same for every method"},
+                       {"initial_states", s.initial == verify::InitialKind::kRandom
+                                              ? "S g/|g|, g ~ N(0, I) seeded; state 0 = (-1, 0.5, 0.2, 0.1, 0.1)"
+                                              : "every run from one state (setup.x0)"},
+                       {"metrics", mean_of_norms ? "M = mean_i |x^i" + at + "|, D = std_i |x^i" + at + "|"
+                                                 : "M = |mean_i x^i" + at + "|, D = |std_i x^i" + at + "|"},
                        {"solver", "structured"}, {"integrator", r.integrator}};
-  json cells = json::array();
-  for (const verify::ReproduceCell& c : r.cells) {
-    json cell = {{"method", verify::MethodName(c.method)}, {"delta", c.delta}, {"ebar", c.ebar},
-                 {"qbar", c.qbar}, {"M", Num(c.M)}, {"D", Num(c.D)},
-                 {"paper_M", c.has_paper ? Num(c.paper_M) : json(nullptr)},
-                 {"paper_D", c.has_paper ? Num(c.paper_D) : json(nullptr)},
-                 {"seconds_per_run", c.seconds_per_run}};
-    if (!c.times.empty())
-      cell["curves"] = {{"t", Series(c.times)}, {"mean_norm", Series(c.mean_norm)}, {"std_norm", Series(c.std_norm)}};
-    cells.push_back(cell);
-  }
-  doc["cells"] = cells;
+  doc["setup"] = SetupJson(s);
+  doc["cells"] = CellsJson(r.cells);
   json table2 = json::array();
   for (const verify::Table2Row& t : r.table2)
     table2.push_back({{"method", verify::MethodName(t.method)}, {"delta", t.delta},
                       {"seconds_per_initial_value", t.seconds_per_run},
                       {"paper_seconds_per_initial_value", Num(t.paper_seconds)}, {"speedup", Num(t.speedup)}});
   doc["table2"] = table2;
-  json claims = json::array();
-  for (const verify::Claim& c : r.claims)
-    claims.push_back({{"id", c.id}, {"statement", c.statement}, {"cells", c.of},
-                      {"ours_holds_in", c.ours_count}, {"paper_holds_in", c.paper_count},
-                      {"ours_holds", c.ours_holds}, {"paper_holds", c.paper_holds},
-                      {"evidence", c.evidence}});
-  doc["claims"] = claims;
+  doc["claims"] = ClaimsJson(r.claims);
+  if (fit != nullptr) {
+    json candidates = json::array();
+    for (const verify::SetupFit& f : fit->fits)
+      candidates.push_back({{"setup", verify::CanonicalSetupName(f.setup)}, {"cells", f.cells},
+                            {"median_rel_error_M", Num(f.median_rel_error_M)},
+                            {"median_rel_error_D", Num(f.median_rel_error_D)}, {"score", Num(f.score)},
+                            {"claims_holding", f.claims_holding}, {"claims_agreeing", f.claims_agreeing},
+                            {"claim_cells_holding", f.claim_cells_holding}, {"claim_cells", f.claim_cells},
+                            {"claims", f.claims}});
+    doc["fit"] = {{"candidates", candidates},
+                  {"best_setup", SetupJson(fit->best.setup)},
+                  {"best_cells", CellsJson(fit->best.cells)},
+                  {"best_claims", ClaimsJson(fit->best.claims)},
+                  {"note", "score = median relative error of M + that of D over the cells with a "
+                           "paper value; candidates best first"}};
+  }
   doc["wall_seconds"] = r.wall_seconds;
   doc["threads"] = r.threads;
   Provenance full = pv;
   if (!full.seeds.contains("initial_states_and_noise")) full.seeds["initial_states_and_noise"] = o.seed;
   if (r.integrator != "exact") full.tolerances["odeint_abs_rel"] = verify::kOdeintTolerance;
-  full.budgets["runs_per_cell"] = o.runs, full.budgets["T"] = o.T, full.budgets["threads"] = r.threads;
+  full.budgets["runs_per_cell"] = o.runs, full.budgets["T"] = s.T, full.budgets["threads"] = r.threads;
   full.budgets["cells"] = r.cells.size();
   if (full.phases.empty()) full.phases.emplace_back("reproduce", r.wall_seconds);
   if (!(full.wall_seconds > 0)) full.wall_seconds = r.wall_seconds;

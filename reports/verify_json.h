@@ -32,17 +32,27 @@ int VerifyExitCode(const verify::LemmaCheckReport& report);
 
 /// {"command": "simulate", "schema_version": 1, "problem", "method", "parameters", "M", "D",
 ///  "seconds_per_run", "integrator", "runs": [{final_norm, max_norm, seconds, diverged, x0,
-///  x_final}], "curves": {"t", "mean_norm", "std_norm"}, "provenance"}.
+///  x_final, first_L_increase, L_max, L, samples}], "curves": {"t", "mean_norm", "std_norm",
+///  "mean_of_norms", "std_of_norms"}, "provenance"}.
 nlohmann::json SimulateToJson(const std::string& problem, const verify::SimulationOptions& options,
                               const verify::SimulationResult& result,
                               const Provenance& provenance = {});
 
-/// {"command": "reproduce", "schema_version": 1, "cells": [{method, delta, ebar, qbar, M, D,
-///  paper_M, paper_D, seconds_per_run, curves?}], "table2": [...], "claims": [...],
-///  "wall_seconds", "threads", "provenance"}.
+/// The fit of the candidate setups (`reproduce --fit`) and the grid under the best one.
+struct ReproduceFitReport {
+  std::vector<verify::SetupFit> fits;  ///< best first
+  verify::ReproduceResult best;        ///< the grid rerun under fits.front().setup
+};
+
+/// {"command": "reproduce", "schema_version": 1, "setup": {name, canonical, description, initial,
+///  x0, T, metric_mean, metric_time, noise}, "cells": [{method, delta, ebar, qbar, M, D, paper_M,
+///  paper_D, seconds_per_run, diverged_runs, runs_L_increased, max_final_norm, curves?}],
+///  "table2": [...], "claims": [...], "fit"?: {"candidates": [...], "best_setup", "best_cells",
+///  "best_claims"}, "wall_seconds", "threads", "provenance"}. Every table names its setup.
 nlohmann::json ReproduceToJson(const verify::ReproduceOptions& options,
                                const verify::ReproduceResult& result,
-                               const Provenance& provenance = {});
+                               const Provenance& provenance = {},
+                               const ReproduceFitReport* fit = nullptr);
 
 /// Writes `doc` (indented by 2) to `path`, or to stdout when path is "-". Throws
 /// bounds::UsageError when the file cannot be opened.

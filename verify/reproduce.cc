@@ -75,12 +75,13 @@ std::vector<ReproduceSetup> NamedSetups() {
   ReproduceSetup fitted = documented;
   fitted.name = "fitted";
   fitted.initial = InitialKind::kFixed;
-  fitted.T = 20;
-  fitted.metric = {MetricMean::kNormOfMean, MetricTime::kFinal};
+  fitted.T = 10;
+  fitted.metric = {MetricMean::kMeanOfNorms, MetricTime::kTimeAverage};
   fitted.noise_on_sphere = false;
   fitted.description =
-      "the candidate that fits the paper's Tables 3/4 best (docs/reproduction.md): all runs from "
-      "the paper's state, T = 20, M = |mean x(T)|, D = |std x(T)|, noise uniform in the ball";
+      "the best-fitting of the candidates measured so far (docs/reproduction.md 2): all runs from "
+      "the paper's state, T = 10, M and D the mean and std of |x^i(t)| averaged over the samples "
+      "of [0, T], noise uniform in the ball";
   return {documented, paper_state, fitted};
 }
 

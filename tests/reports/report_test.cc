@@ -156,7 +156,13 @@ TEST(ReportTest, VerifySimulateReproduceSections) {
 
   const std::string r = RenderHtml(LoadFixture("reproduce_endi.json"));
   const std::string rep = SectionText(r, "reproduction");
-  EXPECT_EQ(Count(rep, "<table class=\"data repro\">"), 4);  // (obc, dia) x (M, D)
+  // (obc, dia) x (M, D) under the documented setup, plus (dia) x (M, D) under the fitted one.
+  EXPECT_EQ(Count(rep, "<table class=\"data repro\">"), 6);
+  // Every table names the setup that produced it.
+  EXPECT_NE(rep.find("Setup <b>documented</b> (<code>random/T20/norm-of-mean/final/ball</code>)"), std::string::npos);
+  EXPECT_NE(rep.find("Setup <b>fitted</b> (<code>fixed/T20/norm-of-mean/final/ball</code>)"), std::string::npos);
+  EXPECT_NE(rep.find("Fit of the candidate setups"), std::string::npos);
+  EXPECT_EQ(r.find("<section id=\"other\">"), std::string::npos);  // setup and fit rendered, not dumped
   EXPECT_NE(rep.find("<caption>obc, M, δ = 0.5</caption>"), std::string::npos);
   // Paper value for OBC, δ = 0.5, ē = 1, q̄ = 1 (Table 3): M = 1.0067.
   EXPECT_NE(rep.find("<span class=\"paper\"><span class=\"num\" title=\"1.0067\">1.0067</span>"), std::string::npos);
@@ -290,6 +296,9 @@ TEST(MarkdownTest, ReproductionAndChecksTables) {
   const std::string r = RenderMarkdown(LoadFixture("reproduce_endi.json"));
   EXPECT_NE(r.find("| method | δ | ē | q̄ | M | paper M | D | paper D |"), std::string::npos);
   EXPECT_NE(r.find("| dia | 0.5 | 0 | 0 | 0.3902 | 0.4106 | 0.1844 | 0.2012 |"), std::string::npos);
+  EXPECT_NE(r.find("Setup **documented** (`random/T20/norm-of-mean/final/ball`)"), std::string::npos);
+  EXPECT_NE(r.find("Setup **fitted** (`fixed/T20/norm-of-mean/final/ball`)"), std::string::npos);
+  EXPECT_NE(r.find("| dia | 0.25 | 0 | 0 | 0.3311 | 0.3847 | 0 | 0.0436 |"), std::string::npos);
   const std::string v = RenderMarkdown(LoadFixture("verify_endi.json"));
   EXPECT_NE(v.find("| L3-P2 | paper | 2000 | 37 | -0.0031 |"), std::string::npos);
 }

@@ -129,6 +129,11 @@ TEST(ResultSchemaTest, RejectsDocumentsMissingRequiredKeys) {
   doc = test::LoadFixture("reproduce_endi.json");
   doc["cells"][3].erase("M");
   EXPECT_EQ(Join(Errors(doc)), "/cells/3: missing required key \"M\"\n");
+  doc = test::LoadFixture("reproduce_endi.json");
+  doc["setup"]["metric_mean"] = "mean";
+  doc["fit"]["best_cells"][0].erase("D");
+  EXPECT_EQ(Join(Errors(doc)), "/setup/metric_mean: \"mean\" not in [\"norm-of-mean\",\"mean-of-norms\"]\n"
+                               "/fit/best_cells/0: missing required key \"D\"\n");
 
   doc = test::LoadFixture("verify_e2_real.json");
   doc.erase("provenance");
