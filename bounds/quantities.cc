@@ -552,7 +552,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   if (o.stop_at_counterexample && Q.violation) {
     for (auto [q, name, side] : {std::tuple{&Q.Lhat, "Lhat", RigorousSide::kUpper},
                                  {&Q.Sstar, "Sstar", RigorousSide::kUpper},
-                                 {&Q.Sreach, "Sreach", RigorousSide::kBoth},
+                                 {&Q.Sreach, "Sreach", RigorousSide::kUpper},
                                  {&Q.Lhatstar, "Lhatstar", RigorousSide::kUpper},
                                  {&Q.LipL, "LipL", RigorousSide::kUpper},
                                  {&Q.Lipf, "Lipf", RigorousSide::kUpper},
@@ -591,7 +591,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.shell = margin > 0.0 ? margin : default_margin;
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
-  Q.Sreach = MakeQuantity("Sreach", RigorousSide::kBoth);
+  Q.Sreach = MakeQuantity("Sreach", RigorousSide::kUpper);
   Q.Sreach.note =
       "a radius R >= max(S, Sstar_lo) with inf L > Lhat proven on the shell R <= |x| <= R + margin: samples "
       "from {L <= Lhat} stay in B_R (docs/theory.md 2.3.2)";
@@ -627,6 +627,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     const double R_first = std::max(o.S.upper(), Sstar_lo);
     const double R_outer = 64.0 * R_first;  // outer search radius
     double R_start = R_first;
+    // Sreach = inf{R >= R_reach_lo : L > Lhat.hi on R <= |x| <= R + shell} (docs/theory.md 2.3.2).
+    const double R_reach_lo = std::max(o.S.lower(), Sstar_lo);
     double R_fail = std::max(o.S.lower(), Sstar_lo);
     double R_ok = kInf;
     bool enclosed = false;
@@ -667,7 +669,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       // The first shell proven is Sreach (docs/theory.md 2.3.2): what the certificate needs when
       // the rest of the exterior cannot be proven.
       if (!Q.Sreach.ok()) {
-        Q.Sreach.enclosure = Interval(R_ok);
+        Q.Sreach.enclosure = HullOf(std::min(R_reach_lo, R_ok), R_ok);
         Q.Sreach.boxes = Q.Sstar.boxes;
         Q.Sreach.stop = "decided";
         Q.Sreach.stopped_by = Q.Sstar.stopped_by;

@@ -144,11 +144,10 @@ inline constexpr unsigned long long kSstarEstimateSeed = 20250316;
 /// All quantities of docs/theory.md 2.2 plus the search facts.
 struct Quantities {
   Quantity Lhat, Sstar, Lhatstar, LipL, Lipf, Mtilde, shat, lhat, sstar, wbar;
-  /// Sreach (docs/theory.md 2.3.2): a radius R >= max(S, Sstar_lo) with L > Lhat.hi proven on the
-  /// shell R <= |x| <= R + shell (the first shell the Sstar search proves, before any far part of
-  /// the sublevel set is looked for). Sampled states from {L <= Lhat} cannot cross the shell, so
-  /// they stay in B_R: Lemma 1 needs no more. Exact ([R, R], both sides): the certified number is
-  /// the radius itself.
+  /// Sreach (docs/theory.md 2.3.2) = inf{R >= R_0 : L > Lhat.hi on R <= |x| <= R + shell},
+  /// R_0 = max(S, Sstar_lo). Its upper end R is the first shell the Sstar search proves (before any
+  /// far part of the sublevel set is looked for), its lower end R_0. Sampled states from
+  /// {L <= Lhat} cannot cross a proven shell, so they stay in B_R: Lemma 1 needs no more.
   Quantity Sreach;
   /// The radius the certificate stands on: Sstar.hi when Sstar is enclosed, else Sreach.hi (then
   /// Lhatstar is the sup of L over B_Sreach); +inf when neither is available.

@@ -215,7 +215,9 @@ int RunCheck(const CheckOptions& o) {
     verdict = fs.S_max ? bounds::Verdict::kCertified
                        : (fs.best_attempt ? fs.best_attempt->certificate.verdict : bounds::Verdict::kInconclusive);
   } else {
-    const bounds::CertifyResult r = bounds::Certify(*p, co);
+    bounds::CertifyResult r = bounds::Certify(*p, co);
+    // The budget the user gave covered loading the problem too; report that one.
+    if (budget_valid && o.budget_seconds_given) r.budget_seconds = o.budget_seconds;
     progress.Finish();
     pv.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     doc = reports::CertificationJson(r, pv);

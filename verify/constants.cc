@@ -185,7 +185,8 @@ std::string QuantityFailures(const bounds::Quantities& q) {
   }
   std::string out = failed;
   if (!not_run.empty()) out += (out.empty() ? "" : "; ") + std::string("not computed: ") + not_run;
-  if (!q.problems.empty()) {
+  // The reasons explain failures; alone (an informational quantity's) they are no failure.
+  if (!out.empty() && !q.problems.empty()) {
     out += " (";
     for (size_t i = 0; i < q.problems.size(); ++i) out += (i ? "; " : "") + q.problems[i];
     out += ")";

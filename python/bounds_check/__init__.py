@@ -230,6 +230,10 @@ class Quantity:
         self.boxes = d.get("boxes")
         self.stop = d.get("stop")
         self.witness = d.get("witness")
+        # True when the enclosure is finite (certified on its rigorous side).
+        self.ok = bool(d.get("ok", False))
+        # True for a quantity no certificate of the run uses (docs/theory.md 2.3.2).
+        self.informational = bool(d.get("informational", False))
         self.raw = d
 
     def __iter__(self):

@@ -59,6 +59,10 @@ def test_sympy_problem_equals_the_string_problem():
             assert qa.lo > 0 and b.quantities[key].lo > 0
             continue
         qb = b.quantities[key]
+        assert (qa.ok, qa.informational) == (qb.ok, qb.informational), key
+        if not qa.ok:  # e.g. Sstar, not enclosed for the cross term x1 x2 (informational)
+            assert qa.informational, key
+            continue
         assert max(qa.lo, qb.lo) <= min(qa.hi, qb.hi), key
         # Both are searches to the relative tolerance 1e-3 (certify's tol): within it of each other.
         assert abs(qa.lo - qb.lo) <= 2e-3 * abs(qa.lo) + 1e-12 and abs(qa.hi - qb.hi) <= 2e-3 * abs(qa.hi) + 1e-12, key

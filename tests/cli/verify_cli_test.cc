@@ -91,10 +91,13 @@ TEST(VerifyCliTest, ExplicitDeltaUsesTheMainJobsBalls) {
   const nlohmann::json& k = v["constants"];
   ASSERT_TRUE(k["certified"].get<bool>()) << k.dump() << out;
   const nlohmann::json& q = m["quantities"];
-  for (const char* name : {"Lhat", "Sstar", "wbar", "sstar", "LipL", "Mtilde"})
+  // The radius the certificate stands on: Sstar, or Sreach where Sstar is not enclosed (the
+  // pendulum's cross term x1 x2, docs/theory.md 2.3.2).
+  const char* radius = q["Sstar"].value("informational", false) ? "Sreach" : "Sstar";
+  for (const char* name : {"Lhat", radius, "wbar", "sstar", "LipL", "Mtilde"})
     ASSERT_EQ(q[name]["stop"] == "converged" || q[name]["stop"] == "decided", true) << name << ": " << q[name].dump();
   EXPECT_EQ(k["Rc"].get<double>(), m["parameters"]["Rc"].get<double>());
-  EXPECT_EQ(k["Sstar"].get<double>(), q["Sstar"]["hi"].get<double>());
+  EXPECT_EQ(k["Sstar"].get<double>(), q[radius]["hi"].get<double>());
   EXPECT_EQ(k["sstar"].get<double>(), q["sstar"]["lo"].get<double>());
   EXPECT_EQ(k["wbar"].get<double>(), q["wbar"]["lo"].get<double>());
   EXPECT_EQ(k["LipL"].get<double>(), q["LipL"]["hi"].get<double>());

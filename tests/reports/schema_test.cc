@@ -90,8 +90,9 @@ TEST(ResultSchemaTest, RejectsDocumentsMissingRequiredKeys) {
   doc = test::LoadFixture("reproduce_endi.json");
   doc["setup"]["metric_mean"] = "mean";
   doc["fit"]["best_cells"][0].erase("D");
-  EXPECT_EQ(Join(Errors(doc)), "/setup/metric_mean: \"mean\" not in [\"norm-of-mean\",\"mean-of-norms\"]\n"
-                               "/fit/best_cells/0: missing required key \"D\"\n");
+  // (errors in the order of the document's keys: "fit" before "setup")
+  EXPECT_EQ(Join(Errors(doc)), "/fit/best_cells/0: missing required key \"D\"\n"
+                               "/setup/metric_mean: \"mean\" not in [\"norm-of-mean\",\"mean-of-norms\"]\n");
 
   doc = test::LoadFixture("verify_e2_real.json");
   doc.erase("provenance");
