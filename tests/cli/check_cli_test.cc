@@ -7,24 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/test_utilities/cli_runner.h"
+
 namespace {
 
-const std::string kBinary = std::string(FBV_BINARY_DIR) + "/bin/bounds-check";
+using fbv::test::ReadJson;
+using fbv::test::RunCli;
 
-int RunCli(const std::string& args, std::string* out = nullptr) {
-  const std::string log = ::testing::TempDir() + "/check_cli_out.txt";
-  const int status = std::system((kBinary + " " + args + " > " + log + " 2>&1").c_str());
-  if (out) {
-    std::ifstream f(log);
-    out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
-  return WEXITSTATUS(status);
-}
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
-}
 
 TEST(CheckCliTest, E1ObcIsCertifiedAndWritesTheDocument) {
   const std::string json = ::testing::TempDir() + "/e1_obc.json";

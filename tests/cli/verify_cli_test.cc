@@ -8,24 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/test_utilities/cli_runner.h"
+
 namespace {
 
-const std::string kBinary = std::string(FBV_BINARY_DIR) + "/bin/bounds-check";
+using fbv::test::ReadJson;
+using fbv::test::RunCli;
+
 const std::string kExamples = std::string(FBV_SOURCE_DIR) + "/examples/";
-
-/// Runs the binary; stdout and stderr together in *out. Returns the exit status.
-int RunCli(const std::string& args, std::string* out) {
-  const std::string log = ::testing::TempDir() + "/verify_cli_out.txt";
-  const int status = std::system((kBinary + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream f(log);
-  out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  return WEXITSTATUS(status);
-}
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
-}
 
 // On endi the certified constants fail (Sstar is not enclosed) and the sampled estimate of wbar is
 // about -1e7: every decay bound -beta delta wbar is then a large positive number. Nothing may
