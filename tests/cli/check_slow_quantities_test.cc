@@ -1,10 +1,11 @@
 // Slow (ctest label "slow"): tightness of the quantities on the 2-D to 5-D built-in models,
-// E4 and E5 of docs/theory.md section 8 (budgets of minutes; budget-limited, never unsound) and ENDI's
+// E4 and E5 of docs/theory.md section 8 (box budgets, no clock: the same numbers on every machine) and ENDI's
 // Lipf = sqrt(1 + R^2) and Lhat = 4 S^2 (containment, with a bound on the width reached).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include <Eigen/SVD>
@@ -17,7 +18,9 @@
 namespace fbv::bounds {
 namespace {
 
-QuantityOptions SeedExampleOptions(double tol) { return test::SeedExampleOptions(tol, 300.0); }
+// The deterministic budget (issue 11 item 8): boxes per search, no clock, so that the enclosures
+// compared below are the same on every machine and under any load.
+QuantityOptions SeedExampleOptions(double tol) { return test::SeedExampleBoxOptions(tol); }
 using test::SafeAndTight;
 
 void Print(const Quantities& q) {
@@ -82,7 +85,8 @@ TEST(CheckSlowQuantitiesTest, EndiLipfOnTheBallOfThePapersS) {
   BnbOptions o;
   o.rel_tol = 1e-4;
   o.abs_tol = 0.0;
-  o.max_seconds = 10.0;
+  o.max_boxes = 40000;  // deterministic budget, no clock
+  o.max_seconds = std::numeric_limits<double>::infinity();
   bool u_free = false;
   const BnbResult r = EncloseLipf(*p, R, o, &u_free);
   const double exact = std::sqrt(1 + R * R);
@@ -108,7 +112,8 @@ TEST(CheckSlowQuantitiesTest, EndiLhatAtThePapersS) {
   BnbOptions o;
   o.rel_tol = 1e-4;
   o.abs_tol = 0.0;
-  o.max_seconds = 15.0;
+  o.max_boxes = 200000;  // deterministic budget, no clock (measured: 180k boxes give [5.118, 5.747])
+  o.max_seconds = std::numeric_limits<double>::infinity();
   Objective f;
   f.enclose = [&p](const IVec& b) { return p->EncloseL(b); };
   const BnbResult r = Maximize(f, Region::Ball(5, S), o);
