@@ -614,7 +614,9 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
       bo.threshold = tau;
       bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold shell
-      const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, R + Q.shell), bo);
+      // The outer radius rounded up: the proven shell is at least `shell` wide (the "Sstar shell"
+      // finding compares one step with `shell`; docs/theory.md 2.3.2).
+      const BnbResult r = Minimize(Lobj, Region::Annulus(n, R, (Interval(R) + Interval(Q.shell)).upper()), bo);
       Absorb(Q.Sstar, r);
       if (r.witness && r.witness_value.upper() <= tau) {
         prove_in_sublevel(*r.witness, r.witness_value);
@@ -676,7 +678,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       }
       // The shell is proven; now all of |x| >= R_ok + shell: the annulus out to R_outer, then the
       // exterior beyond it.
-      const double far_inner = R_ok + Q.shell;
+      const double far_inner = (Interval(R_ok) + Interval(Q.shell)).upper();  // the shell's outer radius
       // The radius search above runs to the end of the phase; the proof of the annulus and the
       // exterior gets what is left, at least a quarter of the phase's share (taken from the later
       // phases; on E5 it needs about a tenth).
