@@ -62,6 +62,13 @@ bounds::Progress::Options InterruptibleProgress() {
   return o;
 }
 
+/// Throws bounds::Cancelled when Python has a pending signal (Ctrl-C): the poll of simulate and
+/// of the lemma checks, called on the thread that released the GIL.
+void PollInterrupt() {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) throw bounds::Cancelled();
+}
+
 /// An interval parameter: float/int (the exact double), str (the decimal's outward enclosure, as
 /// on the command line), or an object with numerator/denominator (fractions.Fraction,
 /// sympy.Rational: the enclosure of the quotient).
@@ -245,6 +252,7 @@ py::tuple VerifyJson(const ProblemHandle& h, const std::string& method, int samp
     const verify::ChosenConstants chosen = verify::ChooseLemmaConstants(problem, cr);
     notes = chosen.notes;
     const double constants_seconds = Since(t_constants);
+    lo.poll = PollInterrupt;
     const verify::LemmaCheckReport report = verify::RunLemmaChecks(problem, chosen.constants, lo);
     reports::Provenance pv;
     pv.command_line = command_line;
@@ -300,6 +308,7 @@ py::tuple SimulateJson(const ProblemHandle& h, const std::string& method, double
   {
     py::gil_scoped_release release;
     const auto t0 = Clock::now();
+    so.poll = PollInterrupt;
     result = verify::Simulate(problem, so);
     seconds = Since(t0);
   }

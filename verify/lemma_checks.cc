@@ -212,6 +212,7 @@ LemmaCheckReport RunLemmaChecks(const bounds::Problem& problem, const LemmaConst
   };
 
   const auto make_context = [&](const Vec& x, const Vec& e, const Vec& q) {
+    if (opt.poll) opt.poll();
     Context c;
     c.x = x, c.e = e, c.q = q;
     c.Lx = L(x);

@@ -29,6 +29,7 @@
 /// estimates too, see verify/constants.h).
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -74,6 +75,9 @@ struct LemmaCheckOptions {
   int samples = 1000;           ///< total states (a third each: annulus, spheres, adversarial)
   std::uint64_t seed = 1;
   double tol = 1e-9;            ///< violation when slack < -tol (1 + |lhs| + |rhs|)
+  /// Optional: called before each sampled state is evaluated; it may throw to stop the checks
+  /// (the Python module throws bounds::Cancelled on Ctrl-C). There is no report then.
+  std::function<void()> poll;
 };
 
 /// All rows for the method.

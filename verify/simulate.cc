@@ -228,15 +228,23 @@ SimulationResult Simulate(const bounds::Problem& problem, const SimulationOption
                           ? 1
                           : std::max(1, std::min(opt.threads, opt.runs));
   std::atomic<int> next{0};
-  const auto worker = [&] {
-    for (int i = next++; i < opt.runs; i = next++) {
+  std::atomic<bool> stop{false};
+  const auto worker = [&](bool caller) {
+    for (int i = next++; i < opt.runs && !stop.load(); i = next++) {
       result.runs[i] = SimulateOne(problem, opt, i, x0[i], exact);
       if (opt.progress) opt.progress->Advance();
+      if (caller && opt.poll) opt.poll();
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
+  try {
+    worker(true);
+  } catch (...) {
+    stop = true;
+    for (auto& t : pool) t.join();
+    throw;
+  }
   for (auto& t : pool) t.join();
 
   const int steps = static_cast<int>(std::llround(opt.T / opt.controller.delta));

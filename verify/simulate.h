@@ -13,6 +13,7 @@
 /// instants instead of the final time) are computed from the same runs. All four curves are kept.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,10 @@ struct SimulationOptions {
   /// Optional progress reporter (not owned): Advance() after each run, from the run's thread.
   /// The caller sets the phase (SetPhase("simulate", runs, "runs")).
   bounds::Progress* progress = nullptr;
+  /// Optional: called on the calling thread after each of its runs; it may throw to stop the
+  /// simulation (the Python module throws bounds::Cancelled on Ctrl-C). The other workers finish
+  /// the run they are in, are joined, and the exception propagates; there is no result.
+  std::function<void()> poll;
 };
 
 /// One trajectory.

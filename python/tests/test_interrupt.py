@@ -65,3 +65,29 @@ def test_budget_is_honoured():
     assert time.monotonic() - t0 < 2.0 + 6.0
     # The searches need tens of seconds: the budget stops them and nothing is certified.
     assert r.verdict == "INCONCLUSIVE" and "time-limit" in r.reason, (r.verdict, r.reason)
+
+
+def _interrupted_within(seconds, call):
+    """Sends SIGINT after 1 s; asserts that `call` raises KeyboardInterrupt within `seconds` more."""
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    elapsed = time.monotonic() - t0
+    assert elapsed < 1.0 + seconds, elapsed
+
+
+def test_sigint_interrupts_a_long_simulation():
+    # 4,000 DiA runs on ENDI at delta = 0.5 take minutes (about 50 ms a run); the poll runs between
+    # runs on the calling thread, the other worker finishes its run and is joined.
+    _interrupted_within(5.0, lambda: bc.simulate("endi", method="dia", delta=0.5, runs=4000, T=20.0))
+    assert bc.simulate("e1", runs=2, T=1.0).to_json()
+
+
+def test_sigint_interrupts_long_lemma_checks():
+    # 300,000 sampled states of the OBC lemma rows on ENDI take minutes; the poll runs per state.
+    _interrupted_within(5.0, lambda: bc.verify("endi", samples=300000, constants="sampled"))
