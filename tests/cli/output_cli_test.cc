@@ -14,23 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_utilities/cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(FBV_BINARY_DIR) + "/bin/bounds-check";
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+const std::string& kBinary = fbv::test::kBoundsCheck;
+using fbv::test::CommandRun;
+using fbv::test::ReadFile;
 
 class OutputCliTest : public ::testing::Test {
  protected:

@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -26,6 +28,20 @@ inline int RunCli(const std::string& args, std::string* out = nullptr) {
     out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   }
   return WEXITSTATUS(status);
+}
+
+/// One run of a command: its exit status and what it wrote to stdout and stderr.
+struct CommandRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+/// The whole content of a file (empty when it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 /// The JSON document in `path`.
