@@ -295,6 +295,10 @@ Region Region::Box(const IVec& box) {
 
 std::optional<std::string> Region::Validate() const {
   if (box.size() == 0) return "empty search box";
+  for (const LevelConstraint& c : constraints) {
+    if (!c.h) return "level constraint '" + c.name + "' has no enclosure function";
+    if (!(c.lo <= c.hi)) return "level constraint '" + c.name + "' needs lo <= hi";
+  }
   for (int i = 0; i < box.size(); ++i)
     if (!IsFinite(box[i])) return "search box coordinate " + std::to_string(i) + " is not finite";
   if (kind == Kind::kBox) return std::nullopt;
@@ -305,7 +309,29 @@ std::optional<std::string> Region::Validate() const {
   return std::nullopt;
 }
 
+bool LevelConstraint::PossiblyMeets(const IVec& b) const {
+  const Interval v = h(b);
+  if (IsEmpty(v)) return true;
+  return !(v.lower() > hi || v.upper() < lo);
+}
+
+bool LevelConstraint::CertainlyContains(const Vec& p) const {
+  IVec point(p.size());
+  for (int i = 0; i < p.size(); ++i) point[i] = Interval(p[i]);
+  const Interval v = h(point);
+  if (IsEmpty(v)) return false;
+  return lo <= v.lower() && v.upper() <= hi;
+}
+
+Region Region::With(LevelConstraint c) const {
+  Region r = *this;
+  r.constraints.push_back(std::move(c));
+  return r;
+}
+
 bool Region::PossiblyMeets(const IVec& b) const {
+  for (const LevelConstraint& c : constraints)
+    if (!c.PossiblyMeets(b)) return false;
   if (kind == Kind::kBox) return true;
   UpwardScope upward;
   const F q = SumSquaresFast(b, ball_dims);
@@ -317,6 +343,8 @@ bool Region::PossiblyMeets(const IVec& b) const {
 bool Region::CertainlyContains(const Vec& p) const {
   for (int i = 0; i < box.size(); ++i)
     if (!(box[i].lower() <= p[i] && p[i] <= box[i].upper())) return false;
+  for (const LevelConstraint& c : constraints)
+    if (!c.CertainlyContains(p)) return false;
   if (kind == Kind::kBox) return true;
   UpwardScope upward;
   F q(0.0);

@@ -32,8 +32,10 @@
 /// and the gap hi - lo from the round's thread (one relaxed store and one clock read per round).
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bounds/problem.h"
 
@@ -41,8 +43,22 @@ namespace fbv::bounds {
 
 class Progress;
 
+/// A constraint lo <= h(x) <= hi of a region (for example a sublevel band {a <= L(x) <= b},
+/// docs/theory.md section 10). `h` must return a rigorous enclosure of {h(x) : x in box}; an empty
+/// or NaN enclosure never discards a box (and never certifies that a point lies in the region).
+struct LevelConstraint {
+  std::string name;                          ///< for messages ("L band")
+  std::function<Interval(const IVec&)> h;    ///< enclosure of h over a box (point boxes included)
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  /// False when the outward-rounded enclosure of h over b misses [lo, hi].
+  bool PossiblyMeets(const IVec& b) const;
+  /// True when h at the point is certainly in [lo, hi].
+  bool CertainlyContains(const Vec& p) const;
+};
+
 /// The search region: `box`, intersected with {inner <= |x_{0..ball_dims-1}| <= outer} unless
-/// kind is kBox. Radii in the units of those coordinates ([x]).
+/// kind is kBox, and with every level constraint. Radii in the units of those coordinates ([x]).
 struct Region {
   enum class Kind { kBox, kBall, kAnnulus };
   Kind kind = Kind::kBox;
@@ -50,6 +66,8 @@ struct Region {
   int ball_dims = 0;
   double inner = 0.0;
   double outer = 0.0;
+  /// Further constraints lo <= h(x) <= hi (sublevel bands); empty for the plain geometric regions.
+  std::vector<LevelConstraint> constraints;
 
   /// {|x| <= R} in R^n, times `extra` (e.g. the input box U) in the trailing coordinates.
   static Region Ball(int n, double R, const std::vector<Interval>& extra = {});
@@ -57,6 +75,8 @@ struct Region {
   static Region Annulus(int n, double inner, double outer, const std::vector<Interval>& extra = {});
   /// A plain box.
   static Region Box(const IVec& box);
+  /// This region intersected with {lo <= h(x) <= hi}.
+  Region With(LevelConstraint c) const;
 
   /// False when an outward-rounded test proves that `b` misses the region.
   bool PossiblyMeets(const IVec& b) const;

@@ -91,6 +91,33 @@ TEST(BranchAndBoundTest, BudgetStopStillGivesAValidEnclosure) {
   EXPECT_LE(r.enclosure.lower(), r.enclosure.upper());
 }
 
+// A sublevel band {1 <= |x|^2 <= 2} of the box [-2, 2]^2: sup x0 over it is sqrt(2), inf of
+// |x|^2 over it is 1 (the constraint, not the box, decides both).
+TEST(BranchAndBoundTest, LevelConstraintRestrictsTheRegionToABand) {
+  IVec box(2);
+  box << Interval(-2.0, 2.0), Interval(-2.0, 2.0);
+  LevelConstraint band{"norm band", SquaredNorm().enclose, 1.0, 2.0};
+  const Region region = Region::Box(box).With(band);
+  ASSERT_FALSE(region.Validate().has_value());
+  Objective x0;
+  x0.enclose = [](const IVec& b) { return b[0]; };
+  BnbOptions opt;
+  opt.max_seconds = std::numeric_limits<double>::infinity();
+  opt.rel_tol = 1e-9;
+  const BnbResult sup = Maximize(x0, region, opt);
+  EXPECT_LE(sup.enclosure.lower(), std::sqrt(2.0));
+  EXPECT_GE(sup.enclosure.upper(), std::sqrt(2.0));
+  EXPECT_LT(sup.enclosure.upper(), std::sqrt(2.0) + 1e-6);
+  opt.rel_tol = 1e-4;
+  const BnbResult inf = Minimize(SquaredNorm(), region, opt);
+  EXPECT_LE(inf.enclosure.lower(), 1.0);
+  EXPECT_GT(inf.enclosure.lower(), 1.0 - 1e-3);  // boxes across the curve converge linearly
+  ASSERT_TRUE(inf.witness.has_value());
+  EXPECT_TRUE(region.CertainlyContains(*inf.witness));
+  // A point outside the band is never "certainly contained".
+  EXPECT_FALSE(region.CertainlyContains(Vec::Zero(2)));
+}
+
 TEST(BranchAndBoundTest, EmptyRegionIsReported) {
   IVec b(2);
   b << Interval(2.0, 3.0), Interval(2.0, 3.0);
