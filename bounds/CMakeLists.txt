@@ -1,5 +1,7 @@
 # fbv_bounds: interval scalar, autodiff, Problem interface, branch and bound, quantities, Table 1.
-file(GLOB fbv_bounds_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# Every .cc of bounds/ and its subfolders (engine, constructions, flow): a new construction is a new
+# folder plus one line in bounds/constructions/registry.cc.
+file(GLOB_RECURSE fbv_bounds_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(fbv_bounds ${fbv_bounds_sources} ${FBV_VERSION_CC})
 add_dependencies(fbv_bounds fbv_version_gen)
 add_library(fbv::bounds ALIAS fbv_bounds)

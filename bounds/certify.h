@@ -20,35 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "bounds/certify_options.h"
+#include "bounds/constructions/construction.h"
 #include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "bounds/table1.h"
 #include "bounds/verdict.h"
 
 namespace fbv::bounds {
-
-/// Options of the main job. Unset parameters take the defaults of the file comment.
-struct CertifyOptions {
-  std::string method = "obc";  ///< obc | dia | infc
-  std::optional<Interval> S, s, ehat, qhat, delta, r, alpha;
-  std::optional<double> margin;   ///< Rc = Sstar + margin (default ehat + qhat)
-  double tol = 1e-3;              ///< relative tolerance of the searches
-  /// Wall-clock budget of one certification; infinity (only with max_boxes): the clock is not
-  /// consulted and the result is the same on every machine and with 1 or many threads.
-  double budget_seconds = 8.0;
-  /// Deterministic budget: the boxes of each branch and bound (every quantity search and A2).
-  /// Unset: the defaults of QuantityOptions (4e6) and BnbOptions (2e6). Boxes first, seconds
-  /// second: a search stops on whichever budget it reaches first, and says which (stopped_by).
-  std::optional<long> max_boxes;
-  bool parallel = true;
-  /// See QuantityOptions::stop_at_counterexample (FindS sets it for its trials).
-  bool stop_at_counterexample = false;
-  /// Optional progress reporter (not owned, bounds/progress.h): every branch and bound is a phase
-  /// named after its quantity; FindS sets the context "find-S step k/K, S = ..., last VERDICT".
-  Progress* progress = nullptr;
-  /// A message for invalid options (unknown method, non-positive radii), nullopt when valid.
-  std::optional<std::string> Validate() const;
-};
 
 /// Everything the main job computed.
 struct CertifyResult {
