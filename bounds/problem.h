@@ -110,4 +110,12 @@ class Problem {
   virtual Vec ExactFlow(const Vec& x, const Vec& u, const Vec& q, double t) const;
 };
 
+/// Optional capabilities of a problem are abstract classes that a problem class also derives from
+/// (a closed-form flow, a model feedback, ...). They are found by type, never by name:
+/// `if (const auto* flow = FindCapability<IntervalExactFlow>(p)) ...`. nullptr when absent.
+template <class Capability>
+const Capability* FindCapability(const Problem& p) {
+  return dynamic_cast<const Capability*>(&p);
+}
+
 }  // namespace fbv::bounds
