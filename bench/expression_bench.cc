@@ -61,14 +61,14 @@ const fbv::clf::EndiProblem& Builtin() {
 /// EndiProblem's specialised L algorithms: EvalL, L, EncloseL and EncloseCover are the generic
 /// ones of the base class. Enclosures are computed in FastInterval inside an UpwardScope, as the
 /// problem file does. The system members forward to EndiProblem (they are not timed here).
-class WrittenEndi final : public fbv::clf::MinTypeProblem {
+class WrittenEndi final : public fbv::clf::MinTypeProblem, public fbv::bounds::ControlAffine {
  public:
   std::string name() const override { return "endi-written"; }
   std::string description() const override { return "clf/endi.h through the generic algorithms"; }
   int n() const override { return 5; }
   int m() const override { return 2; }
   const std::vector<Interval>& input_box() const override { return Builtin().input_box(); }
-  bool control_affine() const override { return true; }
+  bounds::Mat InputMatrix(const Vec& x) const override { return Builtin().InputMatrix(x); }
   bounds::ProblemDefaults defaults() const override { return Builtin().defaults(); }
   Vec F(const Vec& x, const Vec& u) const override { return Builtin().F(x, u); }
   IVec F(const IVec& x, const IVec& u) const override { return Builtin().F(x, u); }

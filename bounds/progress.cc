@@ -7,17 +7,12 @@
 #include <cmath>
 #include <utility>
 
+#include "bounds/clock.h"
 #include "bounds/errors.h"
 
 namespace fbv::bounds {
 
 namespace {
-
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string Printf(const char* format, double value) {
   char buffer[64];
@@ -184,7 +179,7 @@ ProgressSnapshot Progress::Snapshot() const {
 }
 
 void Progress::MaybePrint(bool force_now) {
-  const std::int64_t now = NowNs();
+  const std::int64_t now = NowNanoseconds();
   if (!force_now && now < next_print_ns_.load(std::memory_order_relaxed)) return;
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;
@@ -212,7 +207,7 @@ void Progress::Finish() {
 }
 
 void Progress::CheckCancel() {
-  const std::int64_t now = NowNs();
+  const std::int64_t now = NowNanoseconds();
   if (now < next_cancel_ns_.load(std::memory_order_relaxed)) return;
   next_cancel_ns_.store(now + cancel_interval_ns_, std::memory_order_relaxed);
   if (cancel_()) throw Cancelled();

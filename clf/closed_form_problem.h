@@ -31,7 +31,10 @@
 namespace fbv::clf {
 
 template <typename Model>
-class ClosedFormProblem : public bounds::Problem {
+class ClosedFormProblem : public bounds::Problem,
+                          public bounds::ControlAffine,
+                          public bounds::JacobianFuEnclosure,
+                          public bounds::ClfHessian {
  public:
   static constexpr int kN = Model::kN;
   static constexpr int kM = Model::kM;
@@ -46,7 +49,10 @@ class ClosedFormProblem : public bounds::Problem {
   int n() const override { return kN; }
   int m() const override { return kM; }
   const std::vector<bounds::Interval>& input_box() const override { return ubox_; }
-  bool control_affine() const override { return control_affine_; }
+  /// ControlAffine when constructed with control_affine = true.
+  bool Provided(const bounds::ControlAffine*) const override { return control_affine_; }
+  /// ClfHessian for models that declare kSmoothL (see EncloseHessian).
+  bool Provided(const bounds::ClfHessian*) const override { return HasSmoothL(); }
   bounds::ProblemDefaults defaults() const override { return defaults_; }
 
   bounds::Vec F(const bounds::Vec& x, const bounds::Vec& u) const override {
@@ -69,7 +75,7 @@ class ClosedFormProblem : public bounds::Problem {
       for (int c = 0; c < kN; ++c) J(r, c) = f[r].d[c];
     return J;
   }
-  std::optional<bounds::IMat> JacobianFu(const bounds::IVec& x, const bounds::IVec& u) const override {
+  bounds::IMat JacobianFu(const bounds::IVec& x, const bounds::IVec& u) const override {
     using D = bounds::Dual<bounds::Interval, kM>;
     std::array<D, kN> xd;
     std::array<D, kM> ud;
@@ -83,8 +89,9 @@ class ClosedFormProblem : public bounds::Problem {
   }
   /// The Hessian by second-order forward differentiation (a dual over the interval dual), for
   /// models that declare `static constexpr bool kSmoothL = true` (L is C^2 everywhere: no abs,
-  /// min, max or sqrt of a quantity that may vanish); nullopt for the others.
-  std::optional<bounds::IMat> EncloseHessian(const bounds::IVec& box) const override {
+  /// min, max or sqrt of a quantity that may vanish); empty entries for the others (which do not
+  /// provide the capability).
+  bounds::IMat EncloseHessian(const bounds::IVec& box) const override {
     if constexpr (HasSmoothL()) {
       using D1 = bounds::Dual<bounds::FastInterval, kN>;
       using D2 = bounds::Dual<D1, kN>;
@@ -98,16 +105,12 @@ class ClosedFormProblem : public bounds::Problem {
       bounds::IMat H(kN, kN);
       for (int i = 0; i < kN; ++i)
         for (int j = 0; j < kN; ++j) H(i, j) = bounds::ToInterval(l.d[i].d[j]);
-      for (int i = 0; i < kN; ++i)
-        for (int j = 0; j < kN; ++j)
-          if (!bounds::IsFinite(H(i, j))) return std::nullopt;
       return H;
     } else {
-      return std::nullopt;
+      return bounds::IMat::Constant(kN, kN, bounds::Interval::empty());
     }
   }
   bounds::Mat InputMatrix(const bounds::Vec& x) const override {
-    if (!control_affine_) return bounds::Problem::InputMatrix(x);
     using D = bounds::Dual<double, kM>;
     std::array<D, kN> xd;
     std::array<D, kM> ud;

@@ -171,7 +171,10 @@ T EvalCoefficientsDLambda(const Coefficients<T>& k, const T& c, const T& s) {
 ///   phi3(t) = phi3(0) + (q3 + C0) t + C1 t^2 / 2 + C2 t^3 / 3,
 ///   C0 = a1 b2 - a2 b1, C1 = 2 (a1 gamma2 - a2 gamma1) + beta1 b2 - beta2 b1,
 ///   C2 = 2 (beta1 gamma2 - beta2 gamma1) + gamma1 b2 - gamma2 b1.
-/// q = (q1, ..., q5) enters as x' = f(x, u) + q.
+/// q = (q1, ..., q5) enters as x' = f(x, u) + q. T = double gives the flow (EndiProblem::Flow),
+/// T = Interval an enclosure of the flows from boxes of x, u, q and t (EndiProblem::EncloseFlow):
+/// every operation is an interval operation, so the double evaluation at any point of the boxes
+/// lies in it.
 template <typename T>
 State<T> ExactFlow(const State<T>& x, const Input<T>& u, const State<T>& q, const T& t) {
   const T &a1 = x[0], &a2 = x[1], &b1 = x[3], &b2 = x[4];
@@ -180,7 +183,7 @@ State<T> ExactFlow(const State<T>& x, const Input<T>& u, const State<T>& q, cons
   const T C0 = a1 * b2 - a2 * b1;
   const T C1 = T(2.0) * (a1 * g2 - a2 * g1) + beta1 * b2 - beta2 * b1;
   const T C2 = T(2.0) * (beta1 * g2 - beta2 * g1) + g1 * b2 - g2 * b1;
-  const T t2 = t * t;
+  const T t2 = Sq(t);
   return {a1 + beta1 * t + g1 * t2, a2 + beta2 * t + g2 * t2,
           x[2] + (q[2] + C0) * t + C1 * t2 / T(2.0) + C2 * t2 * t / T(3.0), b1 + T(2.0) * g1 * t,
           b2 + T(2.0) * g2 * t};

@@ -614,11 +614,22 @@ bounds::ClfPoint EndiProblem::EvalL(const Vec& x) const {
 
 double EndiProblem::L(const Vec& x) const { return MinimizeEndiG(ToState(x), false).value; }
 
-Vec EndiProblem::ExactFlow(const Vec& x, const Vec& u, const Vec& q, double t) const {
+Vec EndiProblem::Flow(const Vec& x, const Vec& u, const Vec& q, double t) const {
   endi::State<double> qs{0, 0, 0, 0, 0};
   if (q.size() == 5) qs = ToState(q);
   const auto r = endi::ExactFlow<double>(ToState(x), {u[0], u[1]}, qs, t);
   return Eigen::Map<const Vec>(r.data(), 5);
+}
+
+IVec EndiProblem::EncloseFlow(const IVec& x, const IVec& u, const IVec& q, const Interval& t) const {
+  if (x.size() != 5 || u.size() != 2 || (q.size() != 0 && q.size() != 5))
+    throw std::invalid_argument("endi: EncloseFlow takes x of size 5, u of size 2 and q of size 0 or 5");
+  endi::State<Interval> qs{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+  if (q.size() == 5) qs = {q[0], q[1], q[2], q[3], q[4]};
+  const auto r = endi::ExactFlow<Interval>({x[0], x[1], x[2], x[3], x[4]}, {u[0], u[1]}, qs, t);
+  IVec out(5);
+  for (int i = 0; i < 5; ++i) out[i] = r[i];
+  return out;
 }
 
 Interval EndiProblem::lambda_range() const {

@@ -31,6 +31,12 @@
 
 namespace fbv::clf {
 
+/// Capability of the built-in ENDI model: the problem's f and L are exactly those of clf/endi.h
+/// (n = 5, m = 2, U = [-1, 1]^2), so ENDI's closed forms apply (verify/endi_obc: its OBC as a 1-D
+/// search over lambda; the paper's initial state). Found with bounds::FindCapability<EndiModel>,
+/// never by the problem's name: a problem file named `endi` does not have it.
+class EndiModel : public bounds::CapabilityOf<EndiModel> {};
+
 /// Result of the exact double minimisation over lambda.
 struct EndiMinimum {
   double value = 0.0;                 ///< L(x)
@@ -49,8 +55,13 @@ EndiMinimum MinimizeEndiG(const endi::State<double>& x, bool all, double rel_tol
 /// same at its midpoint (8 pairs). Deep levels (>= 10) are derived from tabulated cells.
 std::array<std::array<double, 2>, 8> EndiLambdaCellForTest(int level, long long k);
 
-/// The ENDI problem. Thread-safe for concurrent const calls.
-class EndiProblem : public MinTypeProblem {
+/// The ENDI problem. Thread-safe for concurrent const calls. Capabilities: ControlAffine
+/// (B = [0; I2]), ExactFlow (docs/theory.md 6.4, clf/endi.h ExactFlow in double and over boxes)
+/// and EndiModel (ENDI's own shortcuts, e.g. its OBC as a search over lambda).
+class EndiProblem : public MinTypeProblem,
+                    public bounds::ControlAffine,
+                    public bounds::ExactFlow,
+                    public EndiModel {
  public:
   EndiProblem() = default;
 
@@ -59,7 +70,6 @@ class EndiProblem : public MinTypeProblem {
   int n() const override { return endi::kNumStates; }
   int m() const override { return endi::kNumInputs; }
   const std::vector<bounds::Interval>& input_box() const override { return input_box_; }
-  bool control_affine() const override { return true; }
   bounds::ProblemDefaults defaults() const override;
 
   bounds::Vec F(const bounds::Vec& x, const bounds::Vec& u) const override;
@@ -79,9 +89,11 @@ class EndiProblem : public MinTypeProblem {
   /// over the surviving cells (each cell separately, in FastInterval).
   bounds::Interval EncloseDini(const bounds::IVec& box, const bounds::IVec& ubox) const override;
 
-  bool has_exact_flow() const override { return true; }
-  bounds::Vec ExactFlow(const bounds::Vec& x, const bounds::Vec& u, const bounds::Vec& q,
-                        double t) const override;
+  /// ExactFlow: clf/endi.h ExactFlow over double and over intervals (q of size 0: q = 0).
+  bounds::Vec Flow(const bounds::Vec& x, const bounds::Vec& u, const bounds::Vec& q, double t) const override;
+  bounds::IVec EncloseFlow(const bounds::IVec& x, const bounds::IVec& u, const bounds::IVec& q,
+                           const bounds::Interval& t) const override;
+  using bounds::Problem::ExactFlow;
 
   // Min-type interface (Lambda = [0, 2 pi], periodic), also used by the generic base algorithms.
   bounds::Interval lambda_range() const override;

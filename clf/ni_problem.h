@@ -58,7 +58,10 @@ struct NiModel {
 };
 
 /// The NI problem (see the file comment).
-class NiProblem : public ClosedFormProblem<NiModel> {
+class NiProblem : public ClosedFormProblem<NiModel>,
+                  public bounds::GradientNormEnclosure,
+                  public bounds::DecayRateFeedback,
+                  public bounds::FiniteStepRateBound {
  public:
   NiProblem(std::string name, bounds::ProblemDefaults defaults);
   /// Value, lambda minimisers (lambda_NI or the kink representatives) and active gradients.

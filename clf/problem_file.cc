@@ -203,7 +203,7 @@ T* Buffer(std::size_t size) {
 
 /// The bounds::Problem members about the system, shared by the three CLF kinds.
 template <typename Base>
-class FileDynamics : public Base {
+class FileDynamics : public Base, public bounds::ControlAffine {
  public:
   explicit FileDynamics(FileSystem sys, std::string clf_text)
       : sys_(std::move(sys)), clf_text_(std::move(clf_text)) {}
@@ -213,7 +213,8 @@ class FileDynamics : public Base {
   int n() const override { return sys_.n(); }
   int m() const override { return sys_.m(); }
   const std::vector<Interval>& input_box() const override { return sys_.input_box; }
-  bool control_affine() const override { return sys_.control_affine; }
+  /// ControlAffine when f is affine in u (detected structurally).
+  bool Provided(const bounds::ControlAffine*) const override { return sys_.control_affine; }
   bounds::ProblemDefaults defaults() const override { return sys_.defaults; }
 
   Vec F(const Vec& x, const Vec& u) const override {
@@ -256,7 +257,6 @@ class FileDynamics : public Base {
     return J;
   }
   Mat InputMatrix(const Vec& x) const override {
-    if (!sys_.control_affine) return Base::InputMatrix(x);
     const int n = sys_.n(), m = sys_.m();
     Mat G = Mat::Zero(n, m);
     WithGradientSize(m, [&](auto size) {
@@ -794,9 +794,7 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
         bool only_trig = true;
         const std::int32_t lam_slot = sys.n();
         for (const Instruction& ins : prog.code()) {
-          const bool binary = ins.op == OpCode::kAdd || ins.op == OpCode::kSub || ins.op == OpCode::kMul ||
-                              ins.op == OpCode::kDiv || ins.op == OpCode::kMin || ins.op == OpCode::kMax;
-          const bool reads = ins.a == lam_slot || (binary && ins.b == lam_slot);
+          const bool reads = ins.a == lam_slot || (IsBinaryOp(ins.op) && ins.b == lam_slot);
           if (reads && ins.op != OpCode::kSin && ins.op != OpCode::kCos) only_trig = false;
         }
         for (std::int32_t o : prog.outputs())

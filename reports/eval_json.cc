@@ -23,7 +23,7 @@ PointEvaluation EvaluatePoint(const bounds::Problem& p, const bounds::Vec& x) {
   PointEvaluation e;
   e.x = x;
   e.decay = bounds::DecayAt(p, x);
-  if (const auto* endi = dynamic_cast<const clf::EndiProblem*>(&p)) {
+  if (const auto* endi = bounds::FindCapability<clf::EndiProblem>(p)) {
     e.lambda_degenerate = clf::MinimizeEndiG({x[0], x[1], x[2], x[3], x[4]}, true,
                                              endi->min_type_options().value_rel_tol).degenerate;
   }

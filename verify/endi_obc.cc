@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "clf/endi.h"
+#include "clf/endi_problem.h"
 
 namespace fbv::verify {
 
@@ -48,7 +49,7 @@ double Reduced(const clf::endi::Coefficients<double>& k, double delta, double c,
 }  // namespace
 
 bool IsEndiProblem(const bounds::Problem& problem) {
-  return problem.name() == "endi" && problem.n() == 5 && problem.m() == 2;
+  return bounds::FindCapability<clf::EndiModel>(problem) != nullptr;
 }
 
 bounds::Vec EndiObcInput(const bounds::Vec& x, double delta, double* value) {

@@ -12,7 +12,8 @@
 
 namespace fbv::verify {
 
-/// True for the built-in ENDI problem (name "endi", n = 5, m = 2, U = [-1, 1]^2).
+/// True for the built-in ENDI problem: it has the clf::EndiModel capability (found by type; a
+/// problem file named `endi` does not have it, whatever its dynamics).
 bool IsEndiProblem(const bounds::Problem& problem);
 
 /// u* of ENDI's OBC at x (size 5) with Euler step delta; writes the reduced objective's minimum

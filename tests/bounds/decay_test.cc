@@ -14,7 +14,7 @@ namespace {
 /// x' = A x + B(u) in R^2, U = [-1, 1] x [-2, 1] (asymmetric, to test the vertex choice).
 /// affine: B(u) = (u1, u2 + u1/2); nonaffine: B(u) = (u1^2 - 0.5, u2).
 /// L(x) = min(|x - a|^2, |x + a|^2) with a = (1, 0) (two pieces; a tie on x1 = 0).
-class TwoPieceProblem : public Problem {
+class TwoPieceProblem : public Problem, public ControlAffine {
  public:
   explicit TwoPieceProblem(bool affine) : affine_(affine) {}
   std::string name() const override { return affine_ ? "two-piece" : "two-piece-nonaffine"; }
@@ -22,7 +22,7 @@ class TwoPieceProblem : public Problem {
   int n() const override { return 2; }
   int m() const override { return 2; }
   const std::vector<Interval>& input_box() const override { return ubox_; }
-  bool control_affine() const override { return affine_; }
+  bool Provided(const ControlAffine*) const override { return affine_; }
   ProblemDefaults defaults() const override { return {}; }
   Vec F(const Vec& x, const Vec& u) const override {
     Vec f(2);

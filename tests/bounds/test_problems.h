@@ -11,7 +11,7 @@
 namespace fbv::bounds::test {
 
 /// A problem assembled from callbacks (interval and double forms written side by side).
-class CallbackProblem : public Problem {
+class CallbackProblem : public Problem, public ControlAffine, public ClfHessian, public JacobianFuEnclosure {
  public:
   std::string name_ = "test";
   int n_ = 1, m_ = 1;
@@ -33,7 +33,9 @@ class CallbackProblem : public Problem {
   int n() const override { return n_; }
   int m() const override { return m_; }
   const std::vector<Interval>& input_box() const override { return U_; }
-  bool control_affine() const override { return static_cast<bool>(G_); }
+  bool Provided(const ControlAffine*) const override { return static_cast<bool>(G_); }
+  bool Provided(const ClfHessian*) const override { return static_cast<bool>(hessi_); }
+  bool Provided(const JacobianFuEnclosure*) const override { return static_cast<bool>(jacu_); }
   ProblemDefaults defaults() const override { return defaults_; }
   Vec F(const Vec& x, const Vec& u) const override { return f_(x, u); }
   IVec F(const IVec& x, const IVec& u) const override { return fi_(x, u); }
@@ -47,14 +49,8 @@ class CallbackProblem : public Problem {
   }
   Interval EncloseL(const IVec& box) const override { return Li_(box); }
   std::vector<IVec> EncloseGradients(const IVec& box) const override { return {gradi_(box)}; }
-  std::optional<IMat> EncloseHessian(const IVec& box) const override {
-    if (!hessi_) return std::nullopt;
-    return hessi_(box);
-  }
-  std::optional<IMat> JacobianFu(const IVec& x, const IVec& u) const override {
-    if (!jacu_) return std::nullopt;
-    return jacu_(x, u);
-  }
+  IMat EncloseHessian(const IVec& box) const override { return hessi_(box); }
+  IMat JacobianFu(const IVec& x, const IVec& u) const override { return jacu_(x, u); }
 };
 
 inline Interval SumSq(const IVec& x) {

@@ -143,7 +143,6 @@ class LinearInLambda final : public MinTypeProblem {
   int n() const override { return 1; }
   int m() const override { return 1; }
   const std::vector<Interval>& input_box() const override { return U_; }
-  bool control_affine() const override { return false; }
   bounds::ProblemDefaults defaults() const override { return {}; }
   Vec F(const Vec&, const Vec& u) const override { return u; }
   IVec F(const IVec&, const IVec& u) const override { return u; }
