@@ -123,6 +123,19 @@ py::array_t<double> ToArray(const bounds::Vec& v) {
   return a;
 }
 
+/// The names of the capabilities a problem has (bounds/problem.h), found by type.
+std::vector<std::string> Capabilities(const bounds::Problem& p) {
+  std::vector<std::string> out;
+  if (bounds::FindCapability<bounds::ExactFlow>(p)) out.push_back("exact_flow");
+  if (bounds::FindCapability<bounds::ControlAffine>(p)) out.push_back("control_affine");
+  if (bounds::FindCapability<bounds::JacobianFuEnclosure>(p)) out.push_back("jacobian_fu");
+  if (bounds::FindCapability<bounds::ClfHessian>(p)) out.push_back("hessian");
+  if (bounds::FindCapability<bounds::GradientNormEnclosure>(p)) out.push_back("gradient_norm");
+  if (bounds::FindCapability<bounds::DecayRateFeedback>(p)) out.push_back("decay_rate_feedback");
+  if (bounds::FindCapability<bounds::FiniteStepRateBound>(p)) out.push_back("finite_step_rate");
+  return out;
+}
+
 std::string Dump(const nlohmann::json& j) { return j.dump(2) + "\n"; }
 
 ProblemHandle Load(const std::string& name_or_path) {
@@ -379,6 +392,19 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("n", [](const ProblemHandle& h) { return h.problem->n(); })
       .def_property_readonly("m", [](const ProblemHandle& h) { return h.problem->m(); })
       .def_property_readonly("control_affine", [](const ProblemHandle& h) { return h.problem->control_affine(); })
+      .def_property_readonly("capabilities", [](const ProblemHandle& h) { return Capabilities(*h.problem); })
+      .def("exact_flow",
+           [](const ProblemHandle& h, const py::array_t<double, py::array::c_style | py::array::forcecast>& x,
+              const py::array_t<double, py::array::c_style | py::array::forcecast>& u,
+              const py::array_t<double, py::array::c_style | py::array::forcecast>& q, double t) {
+             const auto* flow = bounds::FindCapability<bounds::ExactFlow>(*h.problem);
+             if (flow == nullptr)
+               throw bounds::UsageError("exact_flow: problem '" + h.problem->name() +
+                                        "' has no closed-form sample-and-hold flow (only the built-in endi has one)");
+             const int n = h.problem->n();
+             return ToArray(flow->Flow(ToVec(x, n, "exact_flow: x"), ToVec(u, h.problem->m(), "exact_flow: u"),
+                                       ToVec(q, n, "exact_flow: q"), t));
+           })
       .def_property_readonly("input_box",
                              [](const ProblemHandle& h) {
                                std::vector<std::pair<double, double>> U;

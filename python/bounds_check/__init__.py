@@ -155,6 +155,9 @@ class Problem:
     input_box = property(lambda self: self._handle.input_box, doc="U as [(lo, hi), ...]")
     defaults = property(lambda self: self._handle.defaults, doc="S, s, delta, r, alpha")
     control_affine = property(lambda self: self._handle.control_affine)
+    capabilities = property(lambda self: self._handle.capabilities,
+                            doc="the optional capabilities of the problem (found by type, not by name), "
+                                "e.g. ['exact_flow', 'control_affine'] for endi")
 
     def L(self, x):
         """L(x) in double arithmetic (a value, not an enclosure: see eval(box=...))."""
@@ -163,6 +166,11 @@ class Problem:
     def f(self, x, u):
         """f(x, u) in double arithmetic, as a numpy array."""
         return self._handle.f(x, u)
+
+    def exact_flow(self, x, u, q, t):
+        """x(t) from x(0) = x under constant u and disturbance q (x' = f(x, u) + q), in closed
+        form (docs/theory.md 6.4); UsageError for a problem without the exact_flow capability."""
+        return self._handle.exact_flow(x, u, q, t)
 
     def __repr__(self):
         return f"<bounds_check.Problem {self.name!r}: n = {self.n}, m = {self.m}>"
