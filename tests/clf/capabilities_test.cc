@@ -22,22 +22,8 @@ using bounds::Interval;
 using bounds::IVec;
 using bounds::Vec;
 
-/// A problem file called `endi` with ENDI's dimensions and input box but other dynamics
-/// (phi3' = -phi3 instead of phi1 eta2 - eta1 phi2) and another CLF.
-const char* kFakeEndi = R"(name: endi
-state: [p1, p2, p3, e1, e2]
-input: [u1, u2]
-input_box: [[-1, 1], [-1, 1]]
-dynamics:
-  - e1
-  - e2
-  - -p3
-  - u1
-  - u2
-clf:
-  expression: p1^2 + p2^2 + p3^2 + e1^2 + e2^2 + p1*e1 + p2*e2
-defaults: {S: 1.0, s: 0.4, delta: 0.1}
-)";
+/// A problem file called `endi` with ENDI's dimensions and input box but other dynamics and CLF.
+const std::string kNamedEndi = std::string(FBV_SOURCE_DIR) + "/tests/data/named_endi.yaml";
 
 const char* kPendulum = R"(name: pendulum
 state: [x1, x2]
@@ -67,15 +53,14 @@ TEST(CapabilitiesTest, BuiltinEndiHasExactFlowControlAffineAndEndiModel) {
 }
 
 TEST(CapabilitiesTest, ProblemFileHasNoExactFlowEvenWhenNamedEndi) {
-  for (const char* text : {kFakeEndi, kPendulum}) {
-    const auto p = LoadProblemText(text, "p.yaml");
+  for (const auto& p : {MakeProblem(kNamedEndi), LoadProblemText(kPendulum, "p.yaml")}) {
     EXPECT_EQ(FindCapability<bounds::ExactFlow>(*p), nullptr) << p->name();
     EXPECT_EQ(FindCapability<EndiModel>(*p), nullptr) << p->name();
     EXPECT_EQ(FindCapability<EndiProblem>(*p), nullptr) << p->name();
     EXPECT_FALSE(p->has_exact_flow());
     EXPECT_THROW(p->ExactFlow(Vec::Zero(p->n()), Vec::Zero(p->m()), Vec(), 0.1), std::logic_error);
   }
-  EXPECT_EQ(LoadProblemText(kFakeEndi, "p.yaml")->name(), "endi");
+  EXPECT_EQ(MakeProblem(kNamedEndi)->name(), "endi");
 }
 
 TEST(CapabilitiesTest, ControlAffineProvidedOnlyWhenFIsAffineInU) {

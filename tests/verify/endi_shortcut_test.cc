@@ -15,24 +15,11 @@
 namespace fbv::verify {
 namespace {
 
-/// phi3' = -phi3 (not phi1 eta2 - eta1 phi2); L a quadratic form, not the backstepping CLF.
-const char* kFakeEndi = R"(name: endi
-state: [p1, p2, p3, e1, e2]
-input: [u1, u2]
-input_box: [[-1, 1], [-1, 1]]
-dynamics:
-  - e1
-  - e2
-  - -p3
-  - u1
-  - u2
-clf:
-  expression: p1^2 + p2^2 + p3^2 + e1^2 + e2^2 + p1*e1 + p2*e2
-defaults: {S: 1.0, s: 0.4, delta: 0.1}
-)";
+/// A problem file called `endi` with ENDI's dimensions and input box but other dynamics and CLF.
+const std::string kNamedEndi = std::string(FBV_SOURCE_DIR) + "/tests/data/named_endi.yaml";
 
 TEST(EndiShortcutTest, ProblemFileNamedEndiGetsNoEndiShortcut) {
-  const auto fake = clf::LoadProblemText(kFakeEndi, "endi.yaml");
+  const auto fake = clf::MakeProblem(kNamedEndi);
   ASSERT_EQ(fake->name(), "endi");
   ASSERT_EQ(fake->n(), 5);
   ASSERT_EQ(fake->m(), 2);
