@@ -28,8 +28,10 @@ TEST(ProblemTest, CapabilitiesWithheldPerInstanceAreNotFound) {
   const auto e3 = MakeE3();
   EXPECT_EQ(FindCapability<ClfHessian>(*e3), nullptr);
   EXPECT_EQ(FindCapability<JacobianFuEnclosure>(*e3), nullptr);
-  EXPECT_FALSE(e3->EncloseHessian(PointBox(Vec::Zero(1))).has_value());
-  EXPECT_FALSE(e3->JacobianFu(PointBox(Vec::Zero(1)), PointBox(Vec::Zero(1))).has_value());
+  // Through Problem (the capability's own functions of the same name return the bare matrix).
+  const Problem& p3 = *e3;
+  EXPECT_FALSE(p3.EncloseHessian(PointBox(Vec::Zero(1))).has_value());
+  EXPECT_FALSE(p3.JacobianFu(PointBox(Vec::Zero(1)), PointBox(Vec::Zero(1))).has_value());
   // Never derived: neutral answers, or an error for the ones with no neutral answer.
   EXPECT_EQ(FindCapability<ExactFlow>(*e4), nullptr);
   EXPECT_EQ(FindCapability<DecayRateFeedback>(*e4), nullptr);
@@ -41,14 +43,14 @@ TEST(ProblemTest, CapabilitiesWithheldPerInstanceAreNotFound) {
   auto nonaffine = MakeE4();
   nonaffine->G_ = nullptr;
   EXPECT_FALSE(nonaffine->control_affine());
-  EXPECT_THROW(nonaffine->InputMatrix(Vec::Ones(2)), std::logic_error);
+  EXPECT_THROW(static_cast<const Problem&>(*nonaffine).InputMatrix(Vec::Ones(2)), std::logic_error);
 }
 
 TEST(ProblemTest, HessianWithNonFiniteEntriesIsNoHessian) {
   auto e4 = MakeE4();
   e4->hessi_ = [](const IVec&) { return IMat::Constant(2, 2, Interval::empty()); };
   EXPECT_NE(FindCapability<ClfHessian>(*e4), nullptr);
-  EXPECT_FALSE(e4->EncloseHessian(PointBox(Vec::Ones(2))).has_value());
+  EXPECT_FALSE(static_cast<const Problem&>(*e4).EncloseHessian(PointBox(Vec::Ones(2))).has_value());
 }
 
 TEST(ProblemTest, DefaultPiecesAndGradientNorm) {
