@@ -1,5 +1,7 @@
 #include "bounds/certify.h"
 
+#include "bounds/constructions/registry.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,170 +19,11 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Interval Lo(const Quantity& q) { return q.ok() ? Interval(q.enclosure.lower()) : Interval::empty(); }
-Interval Hi(const Quantity& q) { return q.ok() ? Interval(q.enclosure.upper()) : Interval::empty(); }
-
-/// Positive and finite lower end.
-Finding CheckPositive(const std::string& check, const Interval& v, const std::string& reason,
-                      const std::string& detail) {
-  return CheckLessEq(check, Interval(std::numeric_limits<double>::denorm_min()), v, reason, detail);
-}
-
-Table1Inputs MakeInputs(const CertifyResult& r) {
-  const Quantities& q = r.quantities;
-  Table1Inputs in;
-  in.delta = r.delta;
-  in.wbar = Lo(q.wbar);
-  in.LipL = Hi(q.LipL);
-  in.Lipf = Hi(q.Lipf);
-  in.Mtilde = Hi(q.Mtilde);
-  in.lhat = Lo(q.lhat);
-  in.sstar = Lo(q.sstar);
-  in.Lhatstar = Hi(q.Lhatstar);
-  in.ehat = r.ehat;
-  in.qhat = r.qhat;
-  in.s = r.s;
-  in.r = r.r;
-  in.alpha = r.alpha;
-  return in;
-}
-
-IVec PointBox(const Vec& x) {
-  IVec b(x.size());
-  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
-  return b;
-}
-
-/// Lower bound over the box of the finite-step decay rate -(L(x + delta f(x,u)) - L(x)) / delta,
-/// maximised over candidate inputs; the upper end is +inf (only the lower end is a proof).
-Interval FiniteStepRate(const Problem& p, const IVec& X, const Interval& delta) {
-  Vec c(X.size());
-  for (int i = 0; i < X.size(); ++i) c[i] = Mid(X[i]);
-  double best = p.FiniteStepRateLowerBound(X, delta);
-  if (std::isnan(best)) best = -kInf;
-  for (const Vec& u : DecayInputCandidates(p, c)) {
-    const IVec f = p.F(X, PointBox(u));
-    IVec Xp(X.size());
-    bool enclosed = true;
-    for (int i = 0; i < X.size(); ++i) {
-      Xp[i] = Hull(X[i], X[i] + delta * f[i]);
-      enclosed = enclosed && !IsEmpty(Xp[i]);
-    }
-    if (!enclosed) continue;  // f not enclosed on X: no bound from this input
-    double worst = -kInf;
-    for (const IVec& g : p.EncloseGradients(Xp)) {
-      Interval d(0.0);
-      for (int i = 0; i < g.size(); ++i) d += g[i] * f[i];
-      if (IsEmpty(d)) {
-        worst = kInf;
-        break;
-      }
-      worst = std::max(worst, d.upper());
-    }
-    if (worst == -kInf || std::isnan(worst)) continue;  // no pieces: no bound from this input
-    best = std::max(best, -worst);
-  }
-  if (best == -kInf) return Interval::empty();
-  return Interval(best, kInf, true);
-}
-
-void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
-  const Quantities& q = r.quantities;
-  const MethodTable& t = r.table();
-  if (r.counterexample) {
-    Finding f;
-    f.check = "decay (eqn:decay) on the annulus sstar/2 <= |x| <= Rc";
-    f.verdict = Verdict::kRefuted;
-    f.witness = r.counterexample->x;
-    f.margin = -r.counterexample->min_dini;
-    f.reason = "no-decay-direction";
-    f.detail = "at the witness every u in U gives D_{f(x,u)} L(x) >= " +
-               std::to_string(r.counterexample->min_dini.lower()) + " >= 0 (interval re-check over all of U): w(x) <= 0";
-    out.push_back(f);
-  }
-  if (r.method == "dia") {
-    Finding f;
-    f.check = "DiA Theorem 1 with Remark 1";
-    f.reason = "dia-seed-infeasible";
-    f.detail = t.status;
-    out.push_back(f);
-  }
-  for (const Quantity* x : q.All()) {
-    if (x->informational) continue;  // no certificate of this run uses it (Sstar or Sreach)
-    Finding f;
-    f.check = "enclosure of " + x->name;
-    f.detail = x->note;
-    if (x->ok()) {
-      f.verdict = Verdict::kCertified;
-      f.reason.clear();
-      f.margin = x->enclosure;
-    } else {
-      f.reason = x->stop == "not run" ? "not-computed:" + x->name : "nan:" + x->name + ":" + x->stop;
-    }
-    out.push_back(f);
-  }
-  out.push_back(CheckPositive("wbar > 0", Lo(q.wbar), "gap:wbar:" + q.wbar.stop,
-                              "the certified decay rate must be positive (E1)"));
-  out.push_back(CheckPositive("shat > 0", Lo(q.shat), "hypothesis-unmet:shat", "s - ehat - qhat > 0 (E10)"));
-  out.push_back(CheckPositive("lhat > 0", Lo(q.lhat), "gap:lhat", "alpha1(shat) > 0"));
-  out.push_back(CheckPositive("sstar > 0", Lo(q.sstar), "gap:sstar", "core ball radius > 0"));
-  const Interval Mq = Hi(q.Mtilde) + r.qbar;
-  const Interval jump = r.delta * Mq;
-  out.push_back(CheckLessEq("Sstar shell", jump, Interval(q.shell), "hypothesis-unmet:Sstar-shell",
-                            "delta (Mtilde + qbar) <= shell width: samples cannot jump over the shell where L > Lhat"));
-  // Rc fixed point (docs/theory.md 2.4 item 1): rho_m = Rc - Sstar >= every excursion.
-  const Interval rho_m = Interval(q.Rc) - Interval(q.Rstar);
-  Interval need = boost::numeric::max(jump, r.ebar);
-  if (r.method == "dia") need = boost::numeric::max(need, r.r);
-  if (r.method == "infc") need = boost::numeric::max(need, r.ebar + Square(r.alpha) * Hi(q.LipL));
-  out.push_back(CheckLessEq("Rc fixed point", need, Interval(rho_m.lower()), "hypothesis-unmet:Rc",
-                            "Rc - Sstar >= max{delta (Mtilde + qbar), ebar, method term} (docs/theory.md 2.4 item 1)"));
-  // Decay domain (docs/theory.md 2.4 item 2).
-  const Interval half_core = Lo(q.sstar) / Interval(2.0);
-  if (r.method == "infc") {
-    out.push_back(CheckLessEq("decay domain", r.ebar + Square(r.alpha) * Hi(q.LipL), half_core,
-                              "hypothesis-unmet:decay-domain", "ebar + alpha^2 LipL <= sstar/2"));
-  } else {
-    out.push_back(CheckLessEq("decay domain", r.ebar, half_core, "hypothesis-unmet:decay-domain", "ebar <= sstar/2"));
-    if (r.method == "dia")
-      out.push_back(CheckLessEq("decay domain (DiA)", r.r, half_core, "hypothesis-unmet:decay-domain", "r <= sstar/2"));
-  }
-  out.push_back(CheckLessEq("H3 stay-in", r.delta * Interval(4.0) * Hi(q.LipL) * Mq, Lo(q.lhat),
-                            "hypothesis-unmet:H3", "delta <= lhat / (4 LipL (Mtilde + qbar)) (docs/theory.md 3.1)"));
-  out.push_back(CheckLessEq("H4 inter-sample margin", jump, r.ehat + r.qhat, "hypothesis-unmet:H4",
-                            "delta (Mtilde + qbar) <= ehat + qhat <= s - alpha1^-1(lhat/2) (docs/theory.md 3.1)"));
-  out.push_back(CheckLessEq("a-priori ebar <= ehat", r.ebar, r.ehat, "hypothesis-unmet:a-priori", "docs/theory.md 2.4 item 4"));
-  out.push_back(CheckLessEq("a-priori qbar <= qhat", r.qbar, r.qhat, "hypothesis-unmet:a-priori", "docs/theory.md 2.4 item 4"));
-  out.push_back(CheckLessEq("sanity wbar <= LipL Mtilde", Lo(q.wbar), Hi(q.LipL) * Hi(q.Mtilde),
-                            "internal-inconsistency", "docs/theory.md section 1"));
-  const auto limit = [&](const std::string& key, const Interval& value, const std::string& reason) {
-    const BoundEntry* e = t.Find(key);
-    const Interval bound = e && e->provable ? Interval(e->provable->lower()) : Interval::empty();
-    out.push_back(CheckLessEq(t.method + " " + key, value, bound, reason, e ? e->label : key));
-  };
-  if (r.method == "obc") {
-    limit("delta_combined", r.delta, "hypothesis-unmet:E9-delta");
-    Finding f;
-    f.check = "A2 finite step (Assumption 2, E8c)";
-    f.detail = "L(x + delta f(x,u_X)) - L(x) <= -delta wbar/2 on every box of the annulus";
-    if (r.euler_decay && r.euler_decay->ok()) {
-      f.margin = r.euler_decay->enclosure - Lo(q.wbar) / Interval(2.0);
-      if (f.margin.lower() > 0.0) {
-        f.verdict = Verdict::kCertified;
-        f.reason.clear();
-      } else {
-        f.reason = "hypothesis-unmet:A2:" + r.euler_decay->stop;
-      }
-    } else {
-      f.reason = r.euler_decay ? "nan:A2:" + r.euler_decay->stop : "not-computed:A2";
-    }
-    out.push_back(f);
-  } else if (r.method == "infc") {
-    limit("alpha_I2", r.alpha, "hypothesis-unmet:I2");
-    limit("alpha_offset", r.alpha, "hypothesis-unmet:infc-offset");
-    limit("delta_I3", r.delta, "hypothesis-unmet:I3");
-    limit("delta_I5", r.delta, "hypothesis-unmet:I5");
-  }
+/// "paper, sublevel, local": the registered ids, for messages.
+std::string RegisteredIds() {
+  std::string ids;
+  for (const Construction* c : Constructions()) ids += (ids.empty() ? "" : ", ") + c->id();
+  return ids;
 }
 
 }  // namespace
@@ -188,6 +31,9 @@ void AddFindings(CertifyResult& r, std::vector<Finding>& out) {
 std::optional<std::string> CertifyOptions::Validate() const {
   if (method != "obc" && method != "dia" && method != "infc")
     return "--method must be obc, dia or infc (got '" + method + "')";
+  if (construction != "best" && !FindConstruction(construction))
+    return "--construction must be best or a registered construction (" + RegisteredIds() + "), got '" +
+           construction + "'";
   const auto positive = [](const std::optional<Interval>& v) {
     return !v || (IsFinite(*v) && v->lower() > 0.0);
   };
@@ -207,126 +53,74 @@ std::optional<std::string> CertifyOptions::Validate() const {
   if (!(budget_seconds > 0.0) || (std::isinf(budget_seconds) && !max_boxes))
     return "--budget-seconds must be > 0";
   if (max_boxes && *max_boxes < 1) return "--max-boxes must be >= 1";
+  if (construction == "best") {
+    for (const Construction* c : Constructions())
+      if (auto msg = c->Validate(*this)) return *msg;
+  } else if (auto msg = FindConstruction(construction)->Validate(*this)) {
+    return *msg;
+  }
   return std::nullopt;
 }
 
 bool CertifyResult::reproducible() const {
-  return quantities.reproducible() && !(euler_decay && euler_decay->stopped_by == BudgetStop::kSeconds);
+  if (chosen < 0 || certificates.empty()) return PaperResult::reproducible();
+  for (const ConstructionResult& c : certificates)
+    if (!c.budget.reproducible) return false;
+  return true;
 }
 
-const MethodTable& CertifyResult::table() const {
-  for (const MethodTable& t : tables)
-    if (t.method == method) return t;
-  throw std::logic_error("CertifyResult: no table for method " + method);
-}
-
-QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& o) {
-  const ProblemDefaults def = p.defaults();
-  QuantityOptions qo;
-  qo.S = o.S ? *o.S : Interval(def.S);
-  qo.s = o.s ? *o.s : Interval(def.s);
-  if (!(qo.s.upper() < qo.S.lower())) throw std::invalid_argument("s must be smaller than S");
-  qo.ehat = o.ehat ? *o.ehat : qo.s / Interval(8.0);
-  qo.qhat = o.qhat ? *o.qhat : qo.s / Interval(8.0);
-  qo.margin = o.margin;
-  qo.tol = o.tol;
-  qo.parallel = o.parallel;
-  qo.progress = o.progress;
-  qo.stop_at_counterexample = o.stop_at_counterexample;
-  qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
-  if (o.max_boxes) qo.max_boxes = *o.max_boxes;
-  return qo;
+const ConstructionResult* CertifyResult::Chosen() const {
+  return chosen >= 0 && chosen < static_cast<int>(certificates.size()) ? &certificates[chosen] : nullptr;
 }
 
 CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   if (auto msg = o.Validate()) throw std::invalid_argument(*msg);
   const double t_start = Now();
-  const ProblemDefaults def = p.defaults();
+  std::vector<const Construction*> run;
+  if (o.construction == "best") run = Constructions();
+  else run.push_back(FindConstruction(o.construction));
   CertifyResult r;
-  r.method = o.method;
-  r.problem_name = p.name();
-  r.problem_description = p.description();
-  r.n = p.n();
-  r.m = p.m();
-  r.U = p.input_box();
-  const QuantityOptions qo = MainJobQuantityOptions(p, o);
-  r.S = qo.S;
-  r.s = qo.s;
-  r.ehat = qo.ehat;
-  r.qhat = qo.qhat;
-  r.r = o.r ? *o.r : Interval(def.r);
-  r.alpha = o.alpha ? *o.alpha : Interval(def.alpha);
-  r.max_boxes = o.max_boxes;
-  r.budget_seconds = o.budget_seconds;
-  r.quantities = ComputeQuantities(p, qo);
-  r.phase_seconds = r.quantities.phase_seconds;
-  r.counterexample = r.quantities.violation;
-
-  // delta: user, or the largest admissible (capped by the problem default).
-  const auto tables = [&] {
-    r.tables.clear();
-    const Table1Inputs in = MakeInputs(r);
-    for (const char* m : {"obc", "dia", "infc"}) r.tables.push_back(CalcTable1(m, in));
-  };
-  r.delta = o.delta ? *o.delta : Interval(def.delta);
-  r.delta_source = o.delta ? "user" : "problem default";
-  tables();
-  if (!o.delta && r.method != "dia") {
-    const std::optional<Interval>& lim = r.table().delta_limit;
-    if (lim && !IsEmpty(*lim) && lim->lower() > 0.0 && lim->lower() < def.delta) {
-      // A little below the limit, so that the delta conditions hold with outward rounding.
-      r.delta = Interval(lim->lower() * (1.0 - 0x1p-20));
-      r.delta_source = "largest admissible";
-      tables();
+  r.construction = o.construction;
+  Evidence evidence;
+  for (const Construction* c : run) {
+    if (c == &PaperConstruction::Instance()) {
+      // The reference row: its full result fills the paper's fields of CertifyResult.
+      static_cast<PaperResult&>(r) = PaperConstruction::Instance().RunDetailed(p, o);
+      r.certificates.push_back(PaperConstruction::Summary(r));
+      evidence.paper = &r.quantities;
+    } else {
+      r.certificates.push_back(c->Run(p, o, evidence));
+    }
+    if (r.certificates.back().construction.empty()) r.certificates.back().construction = c->id();
+    if (r.certificates.back().title.empty()) r.certificates.back().title = c->title();
+  }
+  r.chosen = run.size() == 1 ? 0 : ChooseBest(r.certificates);
+  const bool paper_ran = evidence.paper != nullptr;
+  if (!paper_ran) {
+    // The problem and the radii are the same for every construction; the rest is the chosen one's.
+    const QuantityOptions qo = MainJobQuantityOptions(p, o);
+    r.method = *ParseMethod(o.method);
+    r.problem_name = p.name();
+    r.problem_description = p.description();
+    r.n = p.n();
+    r.m = p.m();
+    r.U = p.input_box();
+    r.S = qo.S;
+    r.s = qo.s;
+    r.ehat = qo.ehat;
+    r.qhat = qo.qhat;
+    r.max_boxes = o.max_boxes;
+    r.budget_seconds = o.budget_seconds;
+  }
+  if (const ConstructionResult* c = r.Chosen()) {
+    r.certificate = c->certificate;
+    if (!paper_ran) {
+      r.delta = c->delta;
+      r.ebar = c->ebar;
+      r.qbar = c->qbar;
+      if (c->counterexample) r.counterexample = c->counterexample->violation;
     }
   }
-  const MethodTable& t = r.table();
-  if (t.ebar_certified && t.qbar_certified && !IsEmpty(*t.ebar_certified) && !IsEmpty(*t.qbar_certified) &&
-      t.ebar_certified->lower() >= 0.0 && t.qbar_certified->lower() >= 0.0) {
-    r.ebar = Interval(std::min(t.ebar_certified->lower(), r.ehat.lower()));
-    r.qbar = Interval(std::min(t.qbar_certified->lower(), r.qhat.lower()));
-  } else if (r.method == "dia") {
-    r.ebar = Interval(0.0);
-    r.qbar = Interval(0.0);
-  }
-
-  if (r.method == "obc" && !r.counterexample && r.quantities.wbar.ok() && r.quantities.sstar.ok() &&
-      r.quantities.wbar.enclosure.lower() > 0.0) {
-    const double t0 = Now();
-    Quantity a2;
-    a2.name = "A2";
-    a2.side = RigorousSide::kLower;
-    a2.note = "inf over the wbar annulus of the finite-step (Euler) decay-rate bound";
-    Objective f;
-    const Interval delta = r.delta;
-    f.enclose = [&p, delta](const IVec& b) { return FiniteStepRate(p, b, delta); };
-    BnbOptions bo;
-    bo.rel_tol = o.tol;
-    bo.abs_tol = 0.0;
-    bo.parallel = o.parallel;
-    bo.progress = o.progress;
-    bo.progress_label = "A2";
-    bo.max_seconds = std::max(0.05, o.budget_seconds - (Now() - t_start));
-    if (o.max_boxes) bo.max_boxes = *o.max_boxes;
-    bo.threshold = r.quantities.wbar.enclosure.lower() / 2.0;
-    const double inner = (Interval(r.quantities.sstar.enclosure.lower()) / Interval(2.0)).lower();
-    const BnbResult res = Minimize(f, Region::Annulus(p.n(), inner, r.quantities.Rc), bo);
-    a2.boxes = res.boxes_processed;
-    a2.seconds = res.seconds;
-    a2.stop = ToString(res.stop);
-    a2.stopped_by = BudgetOf(res.stop);
-    a2.enclosure = IsEmpty(res.enclosure) ? res.enclosure
-                                          : Interval(res.enclosure.lower(), kInf, true);
-    // ok() needs finite ends: keep the certified lower end with the threshold as the upper.
-    if (std::isfinite(res.enclosure.lower()))
-      a2.enclosure = Interval(res.enclosure.lower(), std::max(res.enclosure.lower(), *bo.threshold), true);
-    r.euler_decay = a2;
-    r.phase_seconds.emplace_back("A2", Now() - t0);
-  }
-
-  std::vector<Finding> findings;
-  AddFindings(r, findings);
-  r.certificate = Combine(std::move(findings));
   r.seconds = Now() - t_start;
   return r;
 }

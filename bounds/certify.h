@@ -1,20 +1,9 @@
 #pragma once
 /// @file
-/// The main job as a library function: quantities (docs/theory.md 2.2), Table 1 per method (3.5), the
-/// implicit side conditions (2.4) and the verdict (style.md 3) for one problem and method, plus
-/// the search for the largest certified starting radius (--find-S).
-///
-/// Defaults [C]: S, s, delta, r, alpha from the problem (bounds::ProblemDefaults); ehat = qhat = s/8
-/// (docs/theory.md 2.1). When delta is not given, the certificate uses the largest delta admitted by
-/// the method's delta conditions (rounded down), capped by the problem's delta: the existence form
-/// of practical stability (Definition 1: "there exist ebar, qbar, delta"). The certified
-/// disturbance pair is the method's provable pair capped by the a-priori bounds (ehat, qhat).
-///
-/// OBC: Theorem 2's nominal decay L(x + delta f(x, kappa(x))) - L(x) <= -delta wbar / 2 needs
-/// Assumption 2 (E8c). It is checked directly ("A2 finite step"): on every box X of the annulus an
-/// input u_X is chosen and L(x + delta f(x, u_X)) - L(x) <= delta max_g <g, f(X, u_X)> with g over
-/// the gradients of the pieces that can be active on hull(X, X + delta f(X, u_X)) (mean-value
-/// theorem on a piece active at x, whose value bounds L from above).
+/// The main job as a library function: validates the options, runs the construction asked for
+/// (--construction; "best" runs every registered one, bounds/constructions/registry.h), collects
+/// their results and picks the verdict; plus the search for the largest certified starting radius
+/// (--find-S). The paper's construction and its defaults: bounds/constructions/paper/.
 
 #include <optional>
 #include <string>
@@ -22,6 +11,7 @@
 
 #include "bounds/certify_options.h"
 #include "bounds/constructions/construction.h"
+#include "bounds/constructions/paper/paper_construction.h"
 #include "bounds/progress.h"
 #include "bounds/quantities.h"
 #include "bounds/table1.h"
@@ -29,36 +19,21 @@
 
 namespace fbv::bounds {
 
-/// Everything the main job computed.
-struct CertifyResult {
-  std::string method;
-  std::string problem_name, problem_description;
-  int n = 0, m = 0;
-  std::vector<Interval> U;
-  Interval S{0.0}, s{0.0}, ehat{0.0}, qhat{0.0}, delta{0.0}, r{0.0}, alpha{0.0};
-  std::string delta_source;       ///< "user", "problem default" or "largest admissible"
-  Quantities quantities;
-  std::vector<MethodTable> tables;       ///< obc, dia, infc (in that order)
-  std::optional<Quantity> euler_decay;   ///< OBC: the A2 finite-step check (inf of the rate bound)
-  Certificate certificate;
-  std::optional<DecayViolation> counterexample;
-  Interval ebar = Interval::empty(), qbar = Interval::empty();  ///< the certified pair (lower ends)
-  double seconds = 0.0;
-  std::vector<std::pair<std::string, double>> phase_seconds;
-  std::optional<long> max_boxes;  ///< CertifyOptions::max_boxes
-  double budget_seconds = 0.0;    ///< CertifyOptions::budget_seconds (infinity: no clock)
-  /// True when no search, sampling pass or A2 check was ended by the clock (the numbers then
-  /// depend only on the options, not on the machine or the threads).
+/// Everything the main job computed: the paper's construction (its quantities, tables, findings;
+/// filled when it ran, that is for --construction paper and best) and one entry per construction
+/// run. `certificate` is the verdict of the construction asked for (for "best" the one
+/// ChooseBest picks): the exit code of the main command.
+struct CertifyResult : PaperResult {
+  std::string construction = "best";  ///< CertifyOptions::construction (asked)
+  /// One entry per construction run, in registry order (the paper's first when it ran).
+  std::vector<ConstructionResult> certificates;
+  /// Index into `certificates` of the one deciding `certificate` (-1: none ran).
+  int chosen = -1;
+  /// True when no search, sampling pass or A2 check of any construction was ended by the clock.
   bool reproducible() const;
-  /// The table of the selected method.
-  const MethodTable& table() const;
+  /// The deciding entry (nullptr when none ran).
+  const ConstructionResult* Chosen() const;
 };
-
-/// The options of the main job's quantity searches (radii and a-priori bounds with their defaults,
-/// margin of the constants ball, tolerance, budget share). Certify uses them; `verify` uses them
-/// too, so that its certified constants live on the same balls B_S, B_Sstar, B_Rc. Throws
-/// std::invalid_argument when s >= S.
-QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& options);
 
 /// Runs the main job. Throws std::invalid_argument for invalid options.
 CertifyResult Certify(const Problem& p, const CertifyOptions& options);

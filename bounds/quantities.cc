@@ -1,5 +1,7 @@
 #include "bounds/quantities.h"
 
+#include "bounds/quantity_table.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -157,13 +159,6 @@ std::vector<Vec> DecayInputCandidates(const Problem& p, const Vec& c) {
 
 namespace {
 
-Quantity MakeQuantity(const std::string& name, RigorousSide side) {
-  Quantity q;
-  q.name = name;
-  q.side = side;
-  return q;
-}
-
 void Absorb(Quantity& q, const BnbResult& r) {
   q.boxes += r.boxes_processed;
   q.seconds += r.seconds;
@@ -207,6 +202,10 @@ double Quantity::rigorous() const {
 }
 
 std::vector<const Quantity*> Quantities::All() const {
+  return {&Lhat, &Sstar, &Sreach, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
+}
+
+std::vector<Quantity*> Quantities::All() {
   return {&Lhat, &Sstar, &Sreach, &Lhatstar, &LipL, &Lipf, &Mtilde, &shat, &lhat, &sstar, &wbar};
 }
 
@@ -550,18 +549,10 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   phase("counterexample search", t0);
   if (o.stop_at_counterexample && Q.violation) {
-    for (auto [q, name, side] : {std::tuple{&Q.Lhat, "Lhat", RigorousSide::kUpper},
-                                 {&Q.Sstar, "Sstar", RigorousSide::kUpper},
-                                 {&Q.Sreach, "Sreach", RigorousSide::kUpper},
-                                 {&Q.Lhatstar, "Lhatstar", RigorousSide::kUpper},
-                                 {&Q.LipL, "LipL", RigorousSide::kUpper},
-                                 {&Q.Lipf, "Lipf", RigorousSide::kUpper},
-                                 {&Q.Mtilde, "Mtilde", RigorousSide::kUpper},
-                                 {&Q.shat, "shat", RigorousSide::kLower},
-                                 {&Q.lhat, "lhat", RigorousSide::kLower},
-                                 {&Q.sstar, "sstar", RigorousSide::kLower}})
-      *q = MakeQuantity(name, side);
-    Q.wbar = MakeQuantity("wbar", RigorousSide::kLower);
+    // Every quantity not run (Quantities::All() is in the order of QuantityTable()).
+    const std::span<const QuantityInfo> table = QuantityTable();
+    const std::vector<Quantity*> all = Q.All();
+    for (std::size_t i = 0; i < all.size(); ++i) *all[i] = NewQuantity(table[i].id);
     Q.wbar.witness = Q.violation->x;
     Q.wbar.enclosure = HullOf(-kInf, -Q.violation->min_dini.lower());
     Q.wbar.stop = "counterexample";
@@ -572,7 +563,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 1. Lhat = sup_{|x| <= S} L.
   t0 = Now();
-  Q.Lhat = MakeQuantity("Lhat", RigorousSide::kUpper);
+  Q.Lhat = NewQuantity("Lhat");
   {
     const BnbResult r =
         Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.15), "Lhat"));
@@ -590,8 +581,8 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const double margin = o.margin ? *o.margin : default_margin;
   Q.shell = margin > 0.0 ? margin : default_margin;
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
-  Q.Sstar = MakeQuantity("Sstar", RigorousSide::kUpper);
-  Q.Sreach = MakeQuantity("Sreach", RigorousSide::kUpper);
+  Q.Sstar = NewQuantity("Sstar");
+  Q.Sreach = NewQuantity("Sreach");
   Q.Sreach.note =
       "a radius R >= max(S, Sstar_lo) with inf L > Lhat proven on the shell R <= |x| <= R + margin: samples "
       "from {L <= Lhat} stay in B_R (docs/theory.md 2.3.2)";
@@ -722,7 +713,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   phase("Sstar", t0);
   // The certificate stands on Sstar when it is enclosed, else on Sreach (docs/theory.md 2.3.2).
-  Q.Lhatstar = MakeQuantity("Lhatstar", RigorousSide::kUpper);
+  Q.Lhatstar = NewQuantity("Lhatstar");
   if (Q.Sstar.ok()) {
     Q.Rstar = Q.Sstar.enclosure.upper();
     Q.Sreach.informational = true;
@@ -754,7 +745,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const bool have_Rc = std::isfinite(Q.Rc);
   // 4. LipL on B_Rc: max over possibly-active pieces of |grad_x G| (Clarke bound).
   t0 = Now();
-  Q.LipL = MakeQuantity("LipL", RigorousSide::kUpper);
+  Q.LipL = NewQuantity("LipL");
   Q.LipL.note = "sup over |x| <= Rc of |grad_x G| over the pieces that can be active (Clarke)";
   const double lipl_share = deadline_share(0.08);
   if (have_Rc) {
@@ -791,7 +782,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 5. Lipf = sup over B_Rc x U of the spectral norm of df/dx.
   t0 = Now();
-  Q.Lipf = MakeQuantity("Lipf", RigorousSide::kUpper);
+  Q.Lipf = NewQuantity("Lipf");
   Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
   const double lipf_share = deadline_share(0.05);
   if (have_Rc) {
@@ -806,7 +797,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 6. Mtilde = sup over B_Rc x U of |f|.
   t0 = Now();
-  Q.Mtilde = MakeQuantity("Mtilde", RigorousSide::kUpper);
+  Q.Mtilde = NewQuantity("Mtilde");
   Q.Mtilde.note = "sup over |x| <= Rc, u in U of |f(x, u)|";
   const double mtilde_share = deadline_share(0.05);
   if (have_Rc) {
@@ -848,7 +839,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   phase("Mtilde", t0);
 
   // 7. shat = s - ehat - qhat (E10: the seed writes >= 0; > 0 is needed).
-  Q.shat = MakeQuantity("shat", RigorousSide::kLower);
+  Q.shat = NewQuantity("shat");
   Q.shat.enclosure = o.s - o.ehat - o.qhat;
   Q.shat.stop = "exact";
   Q.shat.stopped_by = BudgetStop::kConverged;
@@ -857,7 +848,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 8. lhat = inf over shat <= |x| <= Rc of L.
   t0 = Now();
-  Q.lhat = MakeQuantity("lhat", RigorousSide::kLower);
+  Q.lhat = NewQuantity("lhat");
   Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
   const double lhat_share = deadline_share(0.08);
   if (have_Rc && Q.shat.enclosure.lower() > 0.0 && Q.shat.enclosure.lower() < Q.Rc) {
@@ -871,7 +862,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 9. sstar = largest rho with sup_{|x| <= rho} L < lhat.lo / 4.
   t0 = Now();
-  Q.sstar = MakeQuantity("sstar", RigorousSide::kLower);
+  Q.sstar = NewQuantity("sstar");
   Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
   const double sstar_share2 = deadline_share(0.1);
   if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
@@ -903,7 +894,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
 
   // 10. wbar = inf over sstar/2 <= |x| <= Rc of w.
   t0 = Now();
-  Q.wbar = MakeQuantity("wbar", RigorousSide::kLower);
+  Q.wbar = NewQuantity("wbar");
   Q.wbar.note =
       "inf of w(x) = -min_u D_{f(x,u)} L(x) over sstar.lo/2 <= |x| <= Rc (E1); lower end from "
       "inputs chosen per box, upper end from the enclosure over all of U";

@@ -161,8 +161,10 @@ struct Quantities {
   /// Sampling passes that the wall clock ended before their fixed counts ("counterexample search",
   /// "Sstar lower bound"); the quantities record their own clock stops in Quantity::stopped_by.
   std::vector<std::string> clock_stopped;
-  /// The quantities in the order of docs/theory.md 2.2 (Sreach after Sstar).
+  /// The quantities in the order of docs/theory.md 2.2 (Sreach after Sstar), which is the order
+  /// of QuantityTable() (bounds/quantity_table.h).
   std::vector<const Quantity*> All() const;
+  std::vector<Quantity*> All();
   /// True when no search and no sampling pass was ended by the clock: the same options then give
   /// the same numbers on every machine.
   bool reproducible() const;

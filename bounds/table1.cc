@@ -44,7 +44,7 @@ BoundEntry Row(std::string key, std::string label, std::optional<Interval> paper
 MethodTable Obc(const Table1Inputs& in) {
   const Interval d = in.delta, w = in.wbar, LL = in.LipL, Lf = in.Lipf, M = in.Mtilde;
   MethodTable t;
-  t.method = "obc";
+  t.method = Method::kObc;
   t.beta = 0.375;
   const Interval two_dLf = I(2.0) + d * Lf, one_dLf = I(1.0) + d * Lf;
   t.rows.push_back(Row("ebar", "ME only: ebar <= delta wbar / (4 LipL (c + delta Lipf)); paper c = 1, provable c = 2",
@@ -90,7 +90,7 @@ MethodTable Obc(const Table1Inputs& in) {
 MethodTable Dia(const Table1Inputs& in) {
   const Interval d = in.delta, w = in.wbar, LL = in.LipL, Lf = in.Lipf, M = in.Mtilde, r = in.r;
   MethodTable t;
-  t.method = "dia";
+  t.method = Method::kDia;
   t.beta = 0.25;
   const Interval two_dLf = I(2.0) + d * Lf;
   t.rows.push_back(Row("r", "Theorem 1: r <= delta wbar / (4 LipL)", Div(d * w, I(4.0) * LL), std::nullopt,
@@ -148,7 +148,7 @@ MethodTable Dia(const Table1Inputs& in) {
 MethodTable Infc(const Table1Inputs& in) {
   const Interval d = in.delta, w = in.wbar, LL = in.LipL, Lf = in.Lipf, M = in.Mtilde, a = in.alpha;
   MethodTable t;
-  t.method = "infc";
+  t.method = Method::kInfc;
   t.beta = 0.375;
   const Interval Z = LL;  // Z = min{LipL, sqrt(2 Lhatstar_e)/alpha} <= LipL: LipL is a valid bound
   const Interval I1 = Div(d * w, I(8.0) * (I(2.0) * LL + Z * d * Lf));
@@ -220,10 +220,17 @@ const std::vector<Erratum>& Errata() {
   return kErrata;
 }
 
+MethodTable CalcTable1(Method method, const Table1Inputs& in) {
+  switch (method) {
+    case Method::kDia: return Dia(in);
+    case Method::kInfc: return Infc(in);
+    case Method::kObc: break;
+  }
+  return Obc(in);
+}
+
 MethodTable CalcTable1(const std::string& method, const Table1Inputs& in) {
-  if (method == "obc") return Obc(in);
-  if (method == "dia") return Dia(in);
-  if (method == "infc") return Infc(in);
+  if (const std::optional<Method> m = ParseMethod(method)) return CalcTable1(*m, in);
   throw std::invalid_argument("CalcTable1: unknown method '" + method + "' (expected obc, dia or infc)");
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bounds/interval.h"
+#include "bounds/method.h"
 
 namespace fbv::bounds {
 
@@ -43,9 +44,9 @@ struct BoundEntry {
   std::string kind = "upper-limit";
 };
 
-/// Table 1 for one method ("obc", "dia" or "infc").
+/// Table 1 for one method.
 struct MethodTable {
-  std::string method;
+  Method method = Method::kObc;
   std::vector<BoundEntry> rows;
   /// "" or a statement such as "no certified (r, delta)" (DiA, P1).
   std::string status;
@@ -66,7 +67,10 @@ struct Erratum {
 /// The errata list of docs/theory.md section 5 (ids E1-E20, P1, P2, E6b, E6c, E8a-c).
 const std::vector<Erratum>& Errata();
 
-/// Table 1 rows of `method` ("obc", "dia", "infc"). Throws std::invalid_argument otherwise.
+/// Table 1 rows of `method`.
+MethodTable CalcTable1(Method method, const Table1Inputs& in);
+/// The same for the method named "obc", "dia" or "infc" (the edges: tests, files). Throws
+/// std::invalid_argument for any other name.
 MethodTable CalcTable1(const std::string& method, const Table1Inputs& in);
 
 }  // namespace fbv::bounds

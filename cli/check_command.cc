@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "bounds/certify.h"
+#include "bounds/constructions/registry.h"
 #include "bounds/errors.h"
 #include "bounds/float_io.h"
 #include "bounds/progress.h"
@@ -25,6 +26,7 @@ namespace {
 /// Parsed root options (strings for the decimals, so that 0.1 is enclosed, not rounded).
 struct CheckOptions {
   std::string method = "obc";
+  std::string construction = "best";
   std::string problem;
   std::string S, s, ehat, qhat, delta, r, alpha, margin;
   double tol = 1e-3;
@@ -59,7 +61,7 @@ std::string Point(const bounds::Vec& x) {
 void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   using bounds::FormatDown;
   using bounds::FormatUp;
-  out << "problem " << r.problem_name << " (n = " << r.n << ", m = " << r.m << "), method " << r.method << "\n";
+  out << "problem " << r.problem_name << " (n = " << r.n << ", m = " << r.m << "), method " << bounds::ToString(r.method) << "\n";
   out << "  S = " << I6(r.S) << ", s = " << I6(r.s) << ", ehat = " << I6(r.ehat) << ", qhat = " << I6(r.qhat)
       << "\n  delta = " << I6(r.delta) << " (" << r.delta_source << "), r = " << I6(r.r) << ", alpha = " << I6(r.alpha)
       << "\n  constants ball Rc = " << FormatUp(r.quantities.Rc, 6) << ", Sstar shell width " << FormatUp(r.quantities.shell, 6)
@@ -81,7 +83,7 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
       << "\n";
   for (const bounds::MethodTable& t : r.tables) {
     if (t.method != r.method) continue;
-    out << "\nTable 1, " << t.method << " (paper as printed | provable; limits printed on the safe side)\n";
+    out << "\nTable 1, " << bounds::ToString(t.method) << " (paper as printed | provable; limits printed on the safe side)\n";
     for (const bounds::BoundEntry& e : t.rows) {
       const auto show = [&](const std::optional<bounds::Interval>& v, bool provable) -> std::string {
         if (!v) return "-";
@@ -112,11 +114,60 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
     if (!r.counterexample->why_in_annulus.empty())
       out << "  in the decay annulus of every certificate: " << r.counterexample->why_in_annulus << "\n";
   }
-  if (r.certificate.verdict == bounds::Verdict::kCertified)
-    out << "  certified: from |x0| <= " << FormatDown(r.S.lower(), 6) << " into |x| <= " << FormatUp(r.s.upper(), 6)
-        << " with delta = " << FormatDown(r.delta.lower(), 6) << ", ebar <= " << FormatDown(r.ebar.lower(), 6)
-        << ", qbar <= " << FormatDown(r.qbar.lower(), 6) << "\n";
+  if (r.certificate.verdict == bounds::Verdict::kCertified) {
+    // The claim of the deciding construction (the paper's when it decided).
+    const bounds::ConstructionResult* c = r.Chosen();
+    const bounds::Interval& S = c ? c->region.S : r.S;
+    const bounds::Interval& s = c ? c->region.s : r.s;
+    out << "  certified" << (c && c->construction != "paper" ? " (" + c->construction + ")" : std::string())
+        << ": from |x0| <= " << FormatDown(S.lower(), 6) << " into |x| <= " << FormatUp(s.upper(), 6)
+        << " with delta = " << FormatDown((c ? c->delta : r.delta).lower(), 6)
+        << ", ebar <= " << FormatDown((c ? c->ebar : r.ebar).lower(), 6)
+        << ", qbar <= " << FormatDown((c ? c->qbar : r.qbar).lower(), 6) << "\n";
+  }
   out << "  time " << FormatUp(r.seconds, 3) << " s\n";
+  PrintConstructions(out, r);
+}
+
+/// "paper | sublevel | local": the registered constructions.
+std::string ConstructionIds() {
+  std::string ids;
+  for (const bounds::Construction* c : bounds::Constructions()) ids += (ids.empty() ? "" : " | ") + c->id();
+  return ids;
+}
+
+/// An interval's lower end (certified values: admissible below it), "-" when absent.
+std::string Down(const bounds::Interval& x) {
+  return bounds::IsEmpty(x) ? std::string("-") : bounds::FormatDown(x.lower(), 6);
+}
+
+/// The region of a claim in one cell: "B_S -> B_s" or "{L <= c} -> {L <= ell}" as far as known.
+std::string RegionText(const bounds::ClaimRegion& g) {
+  std::string out = bounds::IsEmpty(g.S) ? "?" : "|x| <= " + bounds::FormatDown(g.S.lower(), 6);
+  if (g.c && !bounds::IsEmpty(*g.c)) out += " (L <= " + bounds::FormatUp(g.c->upper(), 6) + ")";
+  out += " -> ";
+  out += bounds::IsEmpty(g.s) ? "?" : "|x| <= " + bounds::FormatUp(g.s.upper(), 6);
+  if (g.ell && !bounds::IsEmpty(*g.ell)) out += " (L <= " + bounds::FormatUp(g.ell->upper(), 6) + ")";
+  return out;
+}
+
+/// One row per construction run, side by side; the deciding one marked with '*'.
+void PrintConstructions(std::ostream& out, const bounds::CertifyResult& r) {
+  if (r.certificates.empty()) return;
+  const auto pad = [](std::string s, std::size_t w) { return s.size() < w ? s + std::string(w - s.size(), ' ') : s + " "; };
+  out << "
+constructions (--construction " << r.construction << "; * decides the verdict)
+";
+  out << "  " << pad("construction", 14) << pad("verdict", 14) << pad("delta", 13) << pad("ebar", 13)
+      << pad("qbar", 13) << "region
+";
+  for (int i = 0; i < static_cast<int>(r.certificates.size()); ++i) {
+    const bounds::ConstructionResult& c = r.certificates[i];
+    out << (i == r.chosen ? "* " : "  ") << pad(c.construction, 14) << pad(bounds::ToString(c.certificate.verdict), 14)
+        << pad(Down(c.delta), 13) << pad(Down(c.ebar), 13) << pad(Down(c.qbar), 13) << RegionText(c.region)
+        << (c.certificate.reason.empty() ? "" : "  (" + c.certificate.reason + ")") << "
+";
+  }
 }
 
 int ExitCode(bounds::Verdict v) {
@@ -150,6 +201,7 @@ int RunCheck(const CheckOptions& o) {
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bounds::CertifyOptions co;
   co.method = o.method;
+  co.construction = o.construction;
   co.S = ParseDecimal("S", o.S);
   co.s = ParseDecimal("s", o.s);
   co.ehat = ParseDecimal("ehat", o.ehat);
@@ -234,6 +286,10 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   auto o = std::make_shared<CheckOptions>();
   root.add_option("--method", o->method, "obc | dia | infc (default obc)")
       ->check(CLI::IsMember({"obc", "dia", "infc"}));
+  root.add_option("--construction", o->construction,
+                  "which construction decides the verdict: " + ConstructionIds() +
+                      " or best (every registered one runs; the certified one with the largest delta "
+                      "wins, else a refutation, else inconclusive; default best)");
   root.add_option("--problem", o->problem, "built-in problem (endi, ni, e1..e5) or problem file");
   root.add_option("--S", o->S, "starting radius S (default: the problem's)");
   root.add_option("--s", o->s, "target radius s (default: the problem's)");

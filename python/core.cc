@@ -139,10 +139,12 @@ std::string CertifyJson(const ProblemHandle& h, const std::string& method, const
                         const py::object& s, const py::object& ehat, const py::object& qhat,
                         const py::object& delta, const py::object& r, const py::object& alpha,
                         const py::object& margin, double tol, double budget_seconds, bool parallel,
-                        bool find_S, double find_S_budget_seconds, const std::string& command_line) {
+                        bool find_S, double find_S_budget_seconds, const std::string& command_line,
+                        const std::string& construction) {
   const auto t0 = Clock::now();
   bounds::CertifyOptions co;
   co.method = method;
+  co.construction = construction;
   co.S = OptionalInterval(S, "S");
   co.s = OptionalInterval(s, "s");
   co.ehat = OptionalInterval(ehat, "ehat");
@@ -408,7 +410,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("certify", &CertifyJson, py::arg("problem"), py::arg("method"), py::arg("S"), py::arg("s"), py::arg("ehat"),
         py::arg("qhat"), py::arg("delta"), py::arg("r"), py::arg("alpha"), py::arg("margin"), py::arg("tol"),
         py::arg("budget_seconds"), py::arg("parallel"), py::arg("find_S"), py::arg("find_S_budget_seconds"),
-        py::arg("command_line"));
+        py::arg("command_line"), py::arg("construction") = "best");
   m.def("eval_point", &EvalPointJson, py::arg("problem"), py::arg("x"));
   m.def("eval_box", &EvalBoxJson, py::arg("problem"), py::arg("box"));
   m.def("verify", &VerifyJson, py::arg("problem"), py::arg("method"), py::arg("samples"), py::arg("delta"),

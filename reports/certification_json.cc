@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bounds/quantity_table.h"
 #include "bounds/table1.h"
 #include "bounds/version.h"
 
@@ -34,6 +35,10 @@ json QuantityJson(const bounds::Quantity& q) {
   j["note"] = q.note;
   j["ok"] = q.ok();
   j["informational"] = q.informational;
+  if (const bounds::QuantityInfo* info = bounds::FindQuantityInfo(q.name)) {
+    j["symbol"] = std::string(info->symbol);
+    j["theory"] = "docs/theory.md " + std::string(info->theory);
+  }
   return j;
 }
 
@@ -75,13 +80,70 @@ json ErrataJson(const bounds::CertifyResult& r) {
     for (const bounds::MethodTable& t : r.tables)
       for (const bounds::BoundEntry& row : t.rows)
         for (const std::string& id : row.errata)
-          if (id == e.id) affects.push_back(t.method + "." + row.key);
+          if (id == e.id) affects.push_back(bounds::ToString(t.method) + "." + row.key);
     a.push_back({{"id", e.id}, {"location", e.location}, {"correction", e.correction}, {"affects", affects}});
   }
   return a;
 }
 
+json FindingsJson(const std::vector<bounds::Finding>& findings) {
+  json f = json::array();
+  for (const bounds::Finding& x : findings) {
+    json e = {{"check", x.check}, {"verdict", bounds::ToString(x.verdict)}, {"reason", x.reason},
+              {"margin", IntervalJson(x.margin)}, {"detail", x.detail}};
+    if (x.witness) e["witness"] = VecJson(*x.witness);
+    f.push_back(e);
+  }
+  return f;
+}
+
+/// {lo, hi}, or null for an empty (absent) interval.
+json OptionalIntervalJson(const bounds::Interval& x) {
+  return bounds::IsEmpty(x) ? json(nullptr) : IntervalJson(x);
+}
+json OptionalIntervalJson(const std::optional<bounds::Interval>& x) {
+  return x ? OptionalIntervalJson(*x) : json(nullptr);
+}
+
+json CounterexampleJson(const bounds::Counterexample& c) {
+  const bounds::DecayViolation& v = c.violation;
+  return {{"x", VecJson(v.x)},
+          {"norm", Number(v.norm)},
+          {"min_dini", IntervalJson(v.min_dini)},
+          {"L", IntervalJson(v.L)},
+          {"in_band", c.in_band ? json(*c.in_band) : json(nullptr)},
+          {"why_in_annulus", v.why_in_annulus},
+          {"refutes", c.refutes}};
+}
+
 }  // namespace
+
+json CertificateJson(const bounds::ConstructionResult& c) {
+  json j;
+  j["construction"] = c.construction;
+  j["title"] = c.title;
+  j["method"] = bounds::ToString(c.method);
+  j["verdict"] = bounds::ToString(c.certificate.verdict);
+  j["reason"] = c.certificate.reason;
+  j["region"] = {{"S", OptionalIntervalJson(c.region.S)},
+                 {"s", OptionalIntervalJson(c.region.s)},
+                 {"c", OptionalIntervalJson(c.region.c)},
+                 {"ell", OptionalIntervalJson(c.region.ell)}};
+  j["delta"] = OptionalIntervalJson(c.delta);
+  j["ebar"] = OptionalIntervalJson(c.ebar);
+  j["qbar"] = OptionalIntervalJson(c.qbar);
+  j["controller"] = c.controller;
+  j["counterexample"] = c.counterexample ? CounterexampleJson(*c.counterexample) : json(nullptr);
+  json q = json::object();
+  for (const bounds::Quantity& x : c.quantities) q[x.name] = QuantityJson(x);
+  j["quantities"] = q;
+  j["budget"] = {{"boxes", c.budget.boxes},
+                 {"stopped_by", bounds::ToString(c.budget.stopped_by)},
+                 {"reproducible", c.budget.reproducible}};
+  j["seconds"] = Number(c.seconds);
+  j["findings"] = FindingsJson(c.certificate.findings);
+  return j;
+}
 
 json BudgetJson(const bounds::CertifyResult& r) {
   json clock = json::array();
@@ -107,7 +169,7 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
   j["schema_version"] = 1;
   j["verdict"] = bounds::ToString(r.certificate.verdict);
   j["reason"] = r.certificate.reason;
-  j["method"] = r.method;
+  j["method"] = bounds::ToString(r.method);
   json q = json::object();
   for (const bounds::Quantity* x : r.quantities.All()) q[x->name] = QuantityJson(*x);
   if (r.euler_decay) q["A2"] = QuantityJson(*r.euler_decay);
@@ -126,20 +188,27 @@ json CertificationJson(const bounds::CertifyResult& r, const Provenance& pv) {
                                        "min_u D_{f(x,u)} L(x) over all of U is > 0"}};
   }
   json b = json::object();
-  for (const bounds::MethodTable& t : r.tables) b[t.method] = TableJson(t);
+  for (const bounds::MethodTable& t : r.tables) b[bounds::ToString(t.method)] = TableJson(t);
   j["bounds"] = b;
-  if (r.certificate.verdict == bounds::Verdict::kCertified)
-    j["certified"] = {{"ebar", Number(r.ebar.lower())}, {"qbar", Number(r.qbar.lower())},
-                      {"delta", Number(r.delta.upper())}, {"S", Number(r.S.upper())},
-                      {"s", Number(r.s.lower())}};
-  json f = json::array();
-  for (const bounds::Finding& x : r.certificate.findings) {
-    json e = {{"check", x.check}, {"verdict", bounds::ToString(x.verdict)}, {"reason", x.reason},
-              {"margin", IntervalJson(x.margin)}, {"detail", x.detail}};
-    if (x.witness) e["witness"] = VecJson(*x.witness);
-    f.push_back(e);
+  if (r.certificate.verdict == bounds::Verdict::kCertified) {
+    // The claim of the deciding construction (the paper's when it decided).
+    const bounds::ConstructionResult* c = r.Chosen();
+    const bounds::Interval& ebar = c ? c->ebar : r.ebar;
+    const bounds::Interval& qbar = c ? c->qbar : r.qbar;
+    const bounds::Interval& delta = c ? c->delta : r.delta;
+    const bounds::Interval& S = c ? c->region.S : r.S;
+    const bounds::Interval& s = c ? c->region.s : r.s;
+    j["certified"] = {{"ebar", Number(ebar.lower())}, {"qbar", Number(qbar.lower())},
+                      {"delta", Number(delta.upper())}, {"S", Number(S.upper())},
+                      {"s", Number(s.lower())}};
   }
-  j["findings"] = f;
+  j["findings"] = FindingsJson(r.certificate.findings);
+  j["construction"] = r.construction;
+  j["schema_minor"] = kCertifySchemaMinor;
+  json certificates = json::array();
+  for (const bounds::ConstructionResult& c : r.certificates) certificates.push_back(CertificateJson(c));
+  j["certificates"] = certificates;
+  j["chosen"] = r.Chosen() ? json(r.Chosen()->construction) : json(nullptr);
   j["errata"] = ErrataJson(r);
   json U = json::array();
   for (const bounds::Interval& u : r.U) U.push_back({Number(u.lower()), Number(u.upper())});

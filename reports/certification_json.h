@@ -12,6 +12,8 @@
 ///   certified.{ebar, qbar, delta} (CERTIFIED only), findings, errata, problem, parameters,
 ///   provenance (reports/provenance.h: tool_version, git_commit, command_line, seeds, tolerances,
 ///   budgets, machine, phases, wall_seconds; plus certify_seconds), find_S.
+/// Additions of schema_minor 1: construction (asked: paper | sublevel | local | best), chosen (the
+///   id deciding the verdict), certificates[] (one per construction run, CertificateJson).
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,6 +25,16 @@ namespace fbv::reports {
 
 /// {lo, hi} of an interval (null ends when not finite).
 nlohmann::json IntervalJson(const bounds::Interval& x);
+
+/// Additions to schema_version 1 since it was fixed (1: construction, chosen, certificates).
+inline constexpr int kCertifySchemaMinor = 1;
+
+/// One entry of `certificates`: construction, title, method, verdict, reason,
+/// region.{S, s, c, ell} ({lo, hi} or null), delta, ebar, qbar ({lo, hi} or null), controller,
+/// counterexample (null or {x, norm, min_dini, L, in_band, why_in_annulus, refutes}),
+/// quantities.<name> (as the top-level quantities), budget.{boxes, stopped_by, reproducible},
+/// seconds, findings.
+nlohmann::json CertificateJson(const bounds::ConstructionResult& certificate);
 
 /// `budget` of the document: the mode ("boxes", "seconds" or "boxes and seconds"), the box budget
 /// of each search, the wall-clock budget (null: none), the searches and sampling passes the clock

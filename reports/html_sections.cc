@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "bounds/quantity_table.h"
 #include "reports/html_format.h"
 #include "reports/svg_plot.h"
 #include "reports/svg_radii.h"
@@ -19,8 +20,6 @@ namespace {
 constexpr std::size_t kMaxTableRows = 200;
 constexpr int kMaxDepth = 6;
 
-const char* const kQuantityOrder[] = {"Lhat", "Sstar", "Sreach", "Lhatstar", "LipL", "Lipf", "Mtilde",
-                                      "shat", "lhat", "sstar", "wbar"};
 
 std::string Section(const std::string& id, const std::string& title, const std::string& body) {
   return "<section id=\"" + id + "\">\n<h2>" + title + "</h2>\n" + body + "</section>\n";
@@ -284,48 +283,37 @@ const std::set<std::string>& RenderedTopLevelKeys() {
       "quantities", "bounds", "errata", "decay_samples", "counterexample", "checks", "M", "D",
       "seconds_per_run", "runs", "curves", "cells", "table2", "claims", "provenance", "certified",
       "findings", "problems", "find_S", "constants", "summary", "decay_samples_note", "wall_seconds",
-      "threads", "integrator", "budget", "setup", "fit"};
+      "threads", "integrator", "budget", "setup", "fit", "certificates", "construction", "chosen",
+      "schema_minor"};
   return keys;
 }
 
 std::string HtmlSymbol(const std::string& key) {
   static const std::map<std::string, std::string> symbols = {
-      {"Lhat", "L&#770;"}, {"Sstar", "S<sup>*</sup>"}, {"Sreach", "S<sub>reach</sub>"}, {"Lhatstar", "L&#770;<sup>*</sup>"},
-      {"LipL", "Lip<sub>L</sub>"}, {"Lipf", "Lip<sub>f</sub>"}, {"Mtilde", "M&#771;"},
-      {"shat", "s&#770;"}, {"lhat", "&#8467;&#770;"}, {"sstar", "s<sup>*</sup>"},
-      {"wbar", "w&#772;"}, {"ebar", "&#275;"}, {"qbar", "q&#772;"}, {"ehat", "e&#770;"},
+      {"ebar", "&#275;"}, {"qbar", "q&#772;"}, {"ehat", "e&#770;"},
       {"qhat", "q&#770;"}, {"delta", "δ"}, {"alpha", "α"}, {"beta", "β"},
       {"chi", "χ"}, {"nu", "ν"}, {"mu", "μ"}, {"r", "r"}, {"S", "S"}, {"s", "s"},
       {"Rc", "R<sub>c</sub>"}, {"R_c", "R<sub>c</sub>"}, {"Nsteps", "N<sub>T</sub>"},
       {"NT", "N<sub>T</sub>"}, {"T1", "T<sub>1</sub>"}, {"rho_m", "ρ<sub>m</sub>"}};
+  if (const bounds::QuantityInfo* q = bounds::FindQuantityInfo(key)) return std::string(q->html);
   const auto it = symbols.find(key);
   return it == symbols.end() ? EscapeHtml(key) : it->second;
 }
 
 std::string TextSymbol(const std::string& key) {
   static const std::map<std::string, std::string> symbols = {
-      {"Lhat", "L̂"}, {"Sstar", "S*"}, {"Sreach", "S_reach"}, {"Lhatstar", "L̂*"}, {"LipL", "Lip_L"}, {"Lipf", "Lip_f"},
-      {"Mtilde", "M̃"}, {"shat", "ŝ"}, {"lhat", "ℓ̂"}, {"sstar", "s*"}, {"wbar", "w̄"},
       {"ebar", "ē"}, {"qbar", "q̄"}, {"ehat", "ê"}, {"qhat", "q̂"}, {"delta", "δ"},
       {"alpha", "α"}, {"beta", "β"}, {"chi", "χ"}, {"nu", "ν"}, {"mu", "μ"}, {"Rc", "R_c"},
       {"Nsteps", "N_T"}, {"NT", "N_T"}};
+  if (const bounds::QuantityInfo* q = bounds::FindQuantityInfo(key)) return std::string(q->symbol);
   const auto it = symbols.find(key);
   return it == symbols.end() ? key : it->second;
 }
 
 std::string QuantityDefinition(const std::string& key) {
+  // The pipeline's quantities from bounds/quantity_table.h; the derived radius Rc here.
+  if (const bounds::QuantityInfo* q = bounds::FindQuantityInfo(key)) return std::string(q->definition);
   static const std::map<std::string, std::string> defs = {
-      {"Lhat", "sup over ‖x‖ ≤ S of L(x)"},
-      {"Sstar", "α1⁻¹(L̂): overshoot radius, {L ≤ L̂} ⊆ B(S*)"},
-      {"Sreach", "a radius R with L > L̂ proven on R ≤ ‖x‖ ≤ R + ρ_m: samples from {L ≤ L̂} stay in B(R); used when S* is not enclosed (docs/theory.md 2.3.2)"},
-      {"Lhatstar", "sup over ‖x‖ ≤ S* (S_reach when S* is not enclosed) of L(x)"},
-      {"LipL", "Lipschitz constant of L on B(R_c)"},
-      {"Lipf", "sup over u ∈ U of the Lipschitz constant of f(·, u) on B(R_c)"},
-      {"Mtilde", "sup over ‖x‖ ≤ R_c, u ∈ U of ‖f(x, u)‖"},
-      {"shat", "s − ê − q̂"},
-      {"lhat", "α1(ŝ) = inf over ‖x‖ ≥ ŝ of L(x)"},
-      {"sstar", "α2⁻¹(ℓ̂/4): core radius, B(s*) ⊆ {L ≤ ℓ̂/4}"},
-      {"wbar", "inf over s*/2 ≤ ‖x‖ ≤ R_c of w(x) (erratum E1)"},
       {"Rc", "S* (or S_reach) + ρ_m: radius of the ball carrying the constants"}};
   const auto it = defs.find(key);
   return it == defs.end() ? "" : it->second;
@@ -471,6 +459,61 @@ std::string HtmlVerdictSection(const json& doc) {
   return "<section id=\"verdict\">\n" + body + "</section>\n";
 }
 
+std::string HtmlConstructionsSection(const json& doc) {
+  const json* certs = Find(doc, "certificates");
+  if (!certs || !certs->is_array() || certs->empty()) return "";
+  const auto chosen = FindString(doc, "chosen");
+  std::string body = "<p>Each construction turns the same problem and options into a claim of practical "
+                     "stability; its certified δ, ē, q̄ are admissible below their lower ends (rounded down). "
+                     "Asked for: <code>" + EscapeHtml(FindString(doc, "construction").value_or("?")) + "</code>";
+  if (chosen) body += "; the verdict is that of <code>" + EscapeHtml(*chosen) + "</code>";
+  body += ".</p>\n";
+  // The side-by-side table: the region's parts as columns of their own.
+  json rows = json::array();
+  for (const json& c : *certs) {
+    if (!c.is_object()) continue;
+    json row = json::object();
+    for (const char* k : {"construction", "verdict", "reason", "method", "delta", "ebar", "qbar", "seconds"})
+      if (c.contains(k)) row[k] = c[k];
+    if (const json* g = Find(c, "region"); g && g->is_object())
+      for (auto it = g->begin(); it != g->end(); ++it) row["region " + it.key()] = it.value();
+    rows.push_back(row);
+  }
+  body += TableOfObjects(rows, {"construction", "verdict", "reason", "method", "delta", "ebar", "qbar",
+                                "region S", "region s", "region c", "region ell", "seconds"});
+  for (const json& c : *certs) {
+    if (!c.is_object()) continue;
+    const std::string id = FindString(c, "construction").value_or("?");
+    body += "<h3>" + EscapeHtml(id) + (chosen && *chosen == id ? " (decides the verdict)" : "") + "</h3>\n";
+    if (auto title = FindString(c, "title"); title && !title->empty()) body += "<p>" + EscapeHtml(*title) + "</p>\n";
+    json rest = json::object();
+    for (auto it = c.begin(); it != c.end(); ++it)
+      if (!rows.empty() && it.key() != "title" && it.key() != "quantities" && it.key() != "findings" &&
+          it.key() != "region" && !rows[0].contains(it.key()))
+        rest[it.key()] = it.value();
+    body += KeyValueTable(rest, {"controller", "counterexample", "budget"}, 1);
+    if (const json* q = Find(c, "quantities"); q && q->is_object() && !q->empty()) {
+      json qrows = json::array();
+      for (auto it = q->begin(); it != q->end(); ++it) {
+        json r = {{"quantity", it.key()}};
+        for (const char* k : {"lo", "hi", "rigorous_side", "stop", "boxes"})
+          if (it.value().is_object() && it.value().contains(k)) r[k] = it.value()[k];
+        qrows.push_back(r);
+      }
+      body += "<h4>Quantities</h4>\n" + TableOfObjects(qrows, {"quantity", "lo", "hi", "rigorous_side", "stop", "boxes"});
+    }
+    if (const json* f = Find(c, "findings"); f && f->is_array()) {
+      json failing = json::array();
+      for (const json& x : *f)
+        if (x.is_object() && FindString(x, "verdict").value_or("") != "CERTIFIED") failing.push_back(x);
+      body += "<p>" + std::to_string(f->size()) + " findings, " + std::to_string(failing.size()) +
+              " not certified" + (failing.empty() ? "." : ":") + "</p>\n";
+      if (!failing.empty()) body += TableOfObjects(failing, {"check", "verdict", "reason", "detail"});
+    }
+  }
+  return Section("constructions", "Constructions", body);
+}
+
 std::string BudgetSentence(const json& doc) {
   const json* b = Find(doc, "budget");
   if (!b || !b->is_object()) return "";
@@ -505,7 +548,8 @@ std::string HtmlQuantitiesSection(const json& doc) {
   std::string body;
   if (have_q) {
     std::vector<std::string> keys;
-    for (const char* k : kQuantityOrder) {
+    for (const bounds::QuantityInfo& info : bounds::QuantityTable()) {
+      const std::string k(info.id);
       if (q->contains(k)) keys.push_back(k);
     }
     for (auto it = q->begin(); it != q->end(); ++it) {

@@ -5,7 +5,7 @@
 /// (reports/report.h) puts them together; they are exposed for tests.
 ///
 /// Identifiers in the output (stable, for tests and links): section ids "problem", "verdict",
-/// "quantities", "table1", "radii", "decay", "checks", "simulation", "reproduction",
+/// "constructions", "quantities", "table1", "radii", "decay", "checks", "simulation", "reproduction",
 /// "provenance", "other"; svg ids "radii-svg", "decay-svg", "sim-overview-svg", "sim-<k>-svg".
 
 #include <nlohmann/json.hpp>
@@ -21,6 +21,10 @@ const std::set<std::string>& RenderedTopLevelKeys();
 std::string HtmlProblemSection(const nlohmann::json& doc);
 /// The verdict banner (CERTIFIED / REFUTED / INCONCLUSIVE or the command's own verdict) and reason.
 std::string HtmlVerdictSection(const nlohmann::json& doc);
+/// Every construction run (`certificates`), side by side, then one block each (claim,
+/// controller, counterexample, budget, quantities, findings not certified), rendered from the
+/// generic entry so that a new construction needs no report code.
+std::string HtmlConstructionsSection(const nlohmann::json& doc);
 /// The certified quantities: enclosure, certified statement, rigorous side, witness.
 std::string HtmlQuantitiesSection(const nlohmann::json& doc);
 /// One sentence on the budget of a main-job document ("budget"): which budget was set, the

@@ -274,6 +274,21 @@ std::string RenderMarkdown(const json& result) {
     }
     out += "\n\n";
   }
+  if (const json* certs = Find(doc, "certificates"); certs && certs->is_array() && !certs->empty()) {
+    // Generic over ConstructionResult: a new construction needs no code here.
+    out += "## Constructions\n\n";
+    if (auto chosen = FindString(doc, "chosen")) out += "The verdict is that of " + Md(*chosen) + ".\n\n";
+    out += Header({"construction", "verdict", "reason", "δ", "ē", "q̄", "S", "s", "c", "ℓ"});
+    const auto cell = [](const json& c, const char* path) {
+      const json* v = Find(c, path);
+      return v && !v->is_null() ? MdScalar(*v) : std::string("—");
+    };
+    for (const json& c : *certs)
+      out += Row({cell(c, "construction"), cell(c, "verdict"), cell(c, "reason"), cell(c, "delta"), cell(c, "ebar"),
+                  cell(c, "qbar"), cell(c, "region.S"), cell(c, "region.s"), cell(c, "region.c"),
+                  cell(c, "region.ell")});
+    out += "\n";
+  }
   if (const json* cex = Find(doc, "counterexample"); cex && !cex->is_null()) {
     out += "## Counterexample\n\n";
     std::vector<std::string> lines;

@@ -90,6 +90,7 @@ std::string RenderHtml(const json& result) {
   std::vector<Part> parts = {
       {"problem", "Problem", HtmlProblemSection(doc)},
       {"verdict", "Verdict", HtmlVerdictSection(doc)},
+      {"constructions", "Constructions", HtmlConstructionsSection(doc)},
       {"quantities", "Quantities", HtmlQuantitiesSection(doc)},
       {"table1", "Table 1", HtmlTable1Section(doc)},
       {"radii", "Radii", HtmlRadiiSection(doc)},

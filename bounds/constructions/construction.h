@@ -55,6 +55,8 @@ struct BudgetUsed {
 /// The result of one construction (one entry of the JSON `certificates` array).
 struct ConstructionResult {
   std::string construction;       ///< id(): "paper", "sublevel", "local"
+  /// Construction::title() (filled by the orchestrator when the construction leaves it empty).
+  std::string title;
   Method method = Method::kObc;
   Certificate certificate;        ///< verdict, reason code, findings (the one deciding first)
   ClaimRegion region;

@@ -253,7 +253,9 @@ class CertifyResult(_Result):
     """The main job: verdict, reason, quantities {name: Quantity (lo, hi)}, bounds (Table 1 per
     method: {"paper": {key: (lo, hi)}, "provable": {...}, "rows": [...], "status"}), certified
     (ebar, qbar, delta lower ends when CERTIFIED), counterexample (REFUTED: x as a numpy array,
-    norm, min_dini as (lo, hi), why_in_annulus), find_S (with find_S=True)."""
+    norm, min_dini as (lo, hi), why_in_annulus), find_S (with find_S=True), construction (asked),
+    chosen (the construction deciding the verdict) and certificates (one dict per construction run:
+    construction, verdict, reason, region, delta, ebar, qbar, ... as in the JSON)."""
 
     def __init__(self, text, problem=None):
         super().__init__(text, problem)
@@ -272,6 +274,9 @@ class CertifyResult(_Result):
                     entry[side] = {k: _pair(v) for k, v in table[side].items() if isinstance(v, dict)}
             self.bounds[method] = entry
         self.certified = d.get("certified")
+        self.construction = d.get("construction")
+        self.chosen = d.get("chosen")
+        self.certificates = list(d.get("certificates", []))
         self.find_S = d.get("find_S")
         ce = d.get("counterexample")
         self.counterexample = None
@@ -349,7 +354,7 @@ class SimulateResult(_Result):
 
 def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=None, r=None,
             alpha=None, margin=None, tol=1e-3, budget_seconds=8.0, parallel=True, find_S=False,
-            find_S_budget_seconds=240.0):
+            find_S_budget_seconds=240.0, construction="best"):
     """The main job (`bounds-check --method M --problem P ...`), defaults as there.
 
     Radii and parameters: float/int (that exact double), str (the decimal's enclosure, as on the
@@ -359,10 +364,11 @@ def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=N
     p = _problem(problem)
     line = _call_line("certify", problem=p.name, method=method, S=S, s=s, ehat=ehat, qhat=qhat,
                       delta=delta, r=r, alpha=alpha, margin=margin, tol=tol,
-                      budget_seconds=budget_seconds, find_S=find_S or None)
+                      budget_seconds=budget_seconds, find_S=find_S or None,
+                      construction=None if construction == "best" else construction)
     text = _core.certify(p._handle, method, S, s, ehat, qhat, delta, r, alpha, margin, float(tol),
                          float(budget_seconds), bool(parallel), bool(find_S),
-                         float(find_S_budget_seconds), line)
+                         float(find_S_budget_seconds), line, str(construction))
     return CertifyResult(text, p)
 
 

@@ -1,0 +1,87 @@
+// --construction on the main command: the registered ids and best are accepted, anything else is
+// a usage error naming them; the JSON carries one `certificates` entry per construction run, valid
+// against docs/result_schema.json, and the text output lists them side by side.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "reports/result_schema.h"
+#include "tests/test_utilities/cli_runner.h"
+
+namespace {
+
+using fbv::test::ReadJson;
+using fbv::test::RunCli;
+
+TEST(ConstructionCliTest, PaperGivesOneCertificateWithTheDocumentsVerdict) {
+  const std::string json = ::testing::TempDir() + "/e1_paper.json";
+  std::string out;
+  ASSERT_EQ(RunCli("--method obc --problem e1 --construction paper --max-boxes 100000 --json " + json, &out), 0) << out;
+  const nlohmann::json j = ReadJson(json);
+  EXPECT_EQ(j["construction"], "paper");
+  EXPECT_EQ(j["chosen"], "paper");
+  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_EQ(j["schema_minor"], 1);
+  ASSERT_EQ(j["certificates"].size(), 1u);
+  const nlohmann::json& c = j["certificates"][0];
+  EXPECT_EQ(c["construction"], "paper");
+  EXPECT_EQ(c["method"], "obc");
+  EXPECT_EQ(c["verdict"], j["verdict"]);
+  EXPECT_EQ(c["reason"], j["reason"]);
+  // The entry's delta is the document's delta; the certified block takes its upper end.
+  EXPECT_EQ(c["delta"], j["parameters"]["delta"]);
+  EXPECT_EQ(c["delta"]["hi"], j["certified"]["delta"]);
+  EXPECT_EQ(c["ebar"]["lo"], j["certified"]["ebar"]);
+  EXPECT_TRUE(c["region"]["c"].is_null());
+  EXPECT_TRUE(c["region"]["ell"].is_null());
+  EXPECT_EQ(c["region"]["S"], j["parameters"]["S"]);
+  EXPECT_TRUE(c["counterexample"].is_null());
+  EXPECT_EQ(c["quantities"]["wbar"], j["quantities"]["wbar"]);
+  EXPECT_EQ(c["quantities"]["A2"], j["quantities"]["A2"]);
+  EXPECT_EQ(c["budget"]["reproducible"], true);
+  EXPECT_TRUE(c["budget"]["stopped_by"] == "converged" || c["budget"]["stopped_by"] == "boxes") << c["budget"];
+  EXPECT_EQ(c["findings"], j["findings"]);
+  std::string errors;
+  for (const auto& v : fbv::reports::ValidateAgainstSchema(j, fbv::reports::ResultSchema()))
+    errors += v.pointer + ": " + v.message + "\n";
+  EXPECT_EQ(errors, "");
+  // The text output has the side-by-side table with the deciding row marked.
+  EXPECT_NE(out.find("constructions (--construction paper; * decides the verdict)"), std::string::npos) << out;
+  EXPECT_NE(out.find("* paper         CERTIFIED"), std::string::npos) << out;
+}
+
+TEST(ConstructionCliTest, BestIsTheDefaultAndRunsEveryRegisteredConstruction) {
+  const std::string json = ::testing::TempDir() + "/e1_best.json";
+  std::string out;
+  const int code = RunCli("--method obc --problem e1 --max-boxes 100000 --json " + json, &out);
+  const nlohmann::json j = ReadJson(json);
+  EXPECT_EQ(j["construction"], "best");
+  ASSERT_GE(j["certificates"].size(), 1u);
+  EXPECT_EQ(j["certificates"][0]["construction"], "paper");  // the reference row first
+  bool chosen_found = false;
+  for (const auto& c : j["certificates"])
+    if (c["construction"] == j["chosen"]) {
+      chosen_found = true;
+      EXPECT_EQ(c["verdict"], j["verdict"]);
+    }
+  EXPECT_TRUE(chosen_found);
+  EXPECT_EQ(code, j["verdict"] == "CERTIFIED" ? 0 : j["verdict"] == "REFUTED" ? 1 : 2) << out;
+}
+
+TEST(ConstructionCliTest, AnUnknownConstructionIsAUsageErrorNamingTheRegisteredOnes) {
+  std::string out;
+  EXPECT_EQ(RunCli("--method obc --problem e1 --construction ballistic", &out), 64) << out;
+  EXPECT_NE(out.find("--construction"), std::string::npos) << out;
+  EXPECT_NE(out.find("paper"), std::string::npos) << out;
+  EXPECT_NE(out.find("'ballistic'"), std::string::npos) << out;
+}
+
+TEST(ConstructionCliTest, HelpDocumentsTheOption) {
+  std::string out;
+  EXPECT_EQ(RunCli("--help", &out), 0) << out;
+  EXPECT_NE(out.find("--construction"), std::string::npos) << out;
+  EXPECT_NE(out.find("best"), std::string::npos) << out;
+}
+
+}  // namespace
