@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string_view>
 #include <tuple>
 
 namespace fbv::bounds {
@@ -477,51 +479,115 @@ Interval EncloseDecayRate(const Problem& p, const IVec& box) {
   return Interval(std::min(w_lower, w_upper), w_upper, true);
 }
 
-Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
-  const int n = p.n();
-  for (const Interval* v : {&o.S, &o.s, &o.ehat, &o.qhat})
-    if (!IsFinite(*v)) throw std::invalid_argument("ComputeQuantities: non-finite input");
-  if (!(o.S.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: S must be > 0");
-  if (!(o.s.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: s must be > 0");
-  if (o.ehat.lower() < 0.0 || o.qhat.lower() < 0.0)
-    throw std::invalid_argument("ComputeQuantities: ehat and qhat must be >= 0");
+namespace {
 
+/// Shares of QuantityOptions::budget_seconds, in one place. The two sampling passes before the
+/// searches take fixed fractions of the whole budget; each search then gets its fraction of the
+/// time still left, in proportion to the fractions of the searches not yet run (DeadlineShare), so
+/// that time left over by a search that converged early goes to the later ones and no search can
+/// take the budget of those after it.
+constexpr double kShareSstarLowerBound = 0.05, kShareEarlySearch = 0.2;
+struct SearchShare {
+  const char* phase;
+  double fraction;
+};
+constexpr SearchShare kSearchShares[] = {{"Lhat", 0.15}, {"Sstar", 0.2},  {"Lhatstar", 0.08},
+                                         {"LipL", 0.08}, {"Lipf", 0.05},  {"Mtilde", 0.05},
+                                         {"lhat", 0.08}, {"sstar", 0.1}, {"wbar", 0.25}};
+
+/// The counterexample sampling pass (early search, wbar): states with a direction uniform on the
+/// sphere and the radius uniform in [lo, hi], kept when certainly in the region; the first whose
+/// interval re-check over all of U gives min_u D_{f(x,u)} L(x) >= 0 is a counterexample. The
+/// generator and the distributions persist across calls (one seeded stream per pass).
+class CounterexampleSampler {
+ public:
+  explicit CounterexampleSampler(unsigned long long seed) : gen_(seed) {}
+  /// At most `count` states; `before_deadline` is asked before each one (false: stop).
+  std::optional<DecayViolation> Search(const Problem& p, double lo, double hi, const Region& region, int count,
+                                       const std::function<bool()>& before_deadline, const std::string& why) {
+    const int n = p.n();
+    for (int k = 0; k < count; ++k) {
+      if (!before_deadline()) break;
+      Vec x(n);
+      for (int i = 0; i < n; ++i) x[i] = n01_(gen_);
+      const double nx = x.norm();
+      if (!(nx > 0.0)) continue;
+      x *= (lo + (hi - lo) * u01_(gen_)) / nx;
+      if (!region.CertainlyContains(x)) continue;
+      const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
+      if (d.lower() >= 0.0) return DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::mt19937_64 gen_;
+  std::normal_distribution<double> n01_;
+  std::uniform_real_distribution<double> u01_;
+};
+
+/// The state the phases of one ComputeQuantities run share.
+struct PipelineRun {
+  PipelineRun(const Problem& problem, const QuantityOptions& options)
+      : p(problem), o(options), n(problem.n()), Lobj(LObjective(problem)), U(problem.input_box()),
+        t_start(Now()) {
+    for (const SearchShare& s : kSearchShares) pending += s.fraction;
+  }
+  const Problem& p;
+  const QuantityOptions& o;
+  const int n;
+  const Objective Lobj;
+  const std::vector<Interval> U;
+  const double t_start;
   Quantities Q;
-  const double t_start = Now();
-  // Per-quantity budgets: each search gets its share of the time still left, in proportion to
-  // the shares of the searches not yet run, so that time left over by a search that converged
-  // early goes to the later ones and no search can take the budget of those after it.
-  double pending = 0.15 + 0.2 + 0.08 + 0.08 + 0.05 + 0.05 + 0.08 + 0.1 + 0.25;
-  const auto deadline_share = [&](double fraction) {
+  double pending = 0.0;   ///< fractions of the searches not yet run
+  double Sstar_lo = 0.0;  ///< certified lower bound of Sstar (early phase)
+  double margin = 0.0;    ///< Rc = Rstar + margin (the Sstar phase)
+
+  /// The seconds of the search `phase` (a name of kSearchShares), taken from what is left.
+  double DeadlineShare(const char* phase) {
+    double fraction = 0.0;
+    for (const SearchShare& s : kSearchShares)
+      if (std::string_view(s.phase) == phase) fraction = s.fraction;
     const double remaining = std::max(0.0, o.budget_seconds - (Now() - t_start));
     const double share = pending > fraction ? remaining * fraction / pending : remaining;
     pending = std::max(0.0, pending - fraction);
     return share;
-  };
-  const auto phase = [&](const std::string& name, double t0) {
-    Q.phase_seconds.emplace_back(name, Now() - t0);
-  };
-  const Objective Lobj = LObjective(p);
-  const std::vector<Interval> U = p.input_box();
+  }
+  /// Records the wall time of a phase begun at t0.
+  void Phase(const std::string& name, double t0) { Q.phase_seconds.emplace_back(name, Now() - t0); }
+};
 
+/// 0. Early counterexample search on shat/2 <= |x| <= Sstar_lo, which lies inside the wbar annulus
+/// sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= Sstar_lo >= S turn out to be
+/// (SstarLowerBound: points certified in the sublevel set {L <= Lhat}).
+void EarlyCounterexampleSearch(PipelineRun& run) {
+  const Problem& p = run.p;
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  Quantities& Q = run.Q;
   // 0. Early counterexample search on shat/2 <= |x| <= Sstar_lo, which lies inside the wbar
   //    annulus sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= Sstar_lo >= S turn
   //    out to be (SstarLowerBound: points certified in the sublevel set {L <= Lhat}).
-  double t0 = Now();
+  const double t0 = Now();
   // Sstar >= Sstar_lo (a certified point of {L <= Lhat} at that norm): the early search may place
   // counterexamples up to it, so the Sstar search below starts there too.
   bool clock_cut = false;
-  const double Sstar_lo = SstarLowerBound(p, o.S.lower(), 0.05 * o.budget_seconds, &clock_cut);
+  const double Sstar_lo = SstarLowerBound(p, o.S.lower(), kShareSstarLowerBound * o.budget_seconds, &clock_cut);
+  run.Sstar_lo = Sstar_lo;
   if (clock_cut) Q.clock_stopped.push_back("Sstar lower bound");
   {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
     const double outer = std::max(o.S.lower(), Sstar_lo);
     // First B_S (the counterexample a user expects to see), then out to Sstar_lo.
-    const double end = Now() + 0.2 * o.budget_seconds;
+    const double end = Now() + kShareEarlySearch * o.budget_seconds;
     bool early_cut = false;
-    std::mt19937_64 gen(kEarlySearchSeed);
-    std::normal_distribution<double> n01;
-    std::uniform_real_distribution<double> u01;
+    CounterexampleSampler sampler(kEarlySearchSeed);
+    const auto before_end = [&] {
+      if (Now() < end) return true;
+      early_cut = true;
+      return false;
+    };
     for (const auto& [lo, hi] : {std::pair{inner, o.S.lower()}, std::pair{o.S.lower(), outer}}) {
       if (!(inner > 0.0 && lo < hi) || Q.violation) continue;
       const std::string why = hi > o.S.lower()
@@ -530,24 +596,18 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
                                         "that norm)"
                                   : "shat/2 <= |x| <= S";
       const Region early = Region::Annulus(n, std::max(lo, inner * (1.0 + 1e-12)), hi);
-      for (int k = 0; k < 500 * n && !Q.violation; ++k) {
-        if (!(Now() < end)) {
-          early_cut = true;
-          break;
-        }
-        Vec x(n);
-        for (int i = 0; i < n; ++i) x[i] = n01(gen);
-        const double nx = x.norm();
-        if (!(nx > 0.0)) continue;
-        x *= (lo + (hi - lo) * u01(gen)) / nx;
-        if (!early.CertainlyContains(x)) continue;
-        const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-        if (d.lower() >= 0.0) Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), why};
-      }
+      Q.violation = sampler.Search(p, lo, hi, early, 500 * n, before_end, why);
     }
     if (early_cut) Q.clock_stopped.push_back("counterexample search");
   }
-  phase("counterexample search", t0);
+  run.Phase("counterexample search", t0);
+}
+
+/// With QuantityOptions::stop_at_counterexample and a counterexample: every quantity "not run"
+/// but wbar, bounded above at the counterexample. Returns true when the pipeline stops here.
+bool StopAtCounterexample(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  Quantities& Q = run.Q;
   if (o.stop_at_counterexample && Q.violation) {
     // Every quantity not run (Quantities::All() is in the order of QuantityTable()).
     const std::span<const QuantityInfo> table = QuantityTable();
@@ -558,27 +618,45 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.wbar.stop = "counterexample";
     Q.wbar.stopped_by = BudgetStop::kConverged;
     Q.wbar.note = "w(x) <= -lo min_u D at the counterexample (the other quantities were not run)";
-    return Q;
+    return true;
   }
+  return false;
+}
 
+/// 1. Lhat = sup over |x| <= S of L.
+void ComputeLhat(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  const Objective& Lobj = run.Lobj;
+  Quantities& Q = run.Q;
   // 1. Lhat = sup_{|x| <= S} L.
-  t0 = Now();
+  const double t0 = Now();
   Q.Lhat = NewQuantity("Lhat");
   {
     const BnbResult r =
-        Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, deadline_share(0.15), "Lhat"));
+        Maximize(Lobj, Region::Ball(n, o.S.upper()), SearchOptions(o, run.DeadlineShare("Lhat"), "Lhat"));
     Absorb(Q.Lhat, r);
     Q.Lhat.enclosure = r.enclosure;
     Q.Lhat.witness = r.witness;
     Q.Lhat.note = "sup of L over |x| <= S (branch and bound, centred form)";
   }
-  phase("Lhat", t0);
+  run.Phase("Lhat", t0);
+}
 
+/// 2. Sstar and Sreach (docs/theory.md 2.3.1, 2.3.2).
+void ComputeSstar(PipelineRun& run) {
+  const Problem& p = run.p;
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  const Objective& Lobj = run.Lobj;
+  Quantities& Q = run.Q;
+  const double Sstar_lo = run.Sstar_lo;
   // 2. Sstar = sup{|x| : L(x) <= Lhat} (docs/theory.md 2.3.1): the smallest R found with L > Lhat.hi
   //    on the shell R <= |x| <= R + shell, then proven on all of |x| >= R + shell.
-  t0 = Now();
+  const double t0 = Now();
   const double default_margin = (o.ehat + o.qhat).upper();
   const double margin = o.margin ? *o.margin : default_margin;
+  run.margin = margin;
   Q.shell = margin > 0.0 ? margin : default_margin;
   if (!(Q.shell > 0.0)) Q.shell = o.s.upper();
   Q.Sstar = NewQuantity("Sstar");
@@ -589,7 +667,7 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.Sstar.note =
       "upper end: inf L > Lhat proven on the shell R <= |x| <= R + margin, on the annulus out to the "
       "outer search radius and beyond it; lower end: a point proven in {L <= Lhat}";
-  const double sstar_share = deadline_share(0.2);
+  const double sstar_share = run.DeadlineShare("Sstar");
   if (Q.Lhat.ok()) {
     const double tau = Q.Lhat.enclosure.upper();
     // Lhat >= Lhat.lo (attained in B_S): a point z with L(z) <= Lhat.lo proves Sstar >= |z|, and so
@@ -711,7 +789,13 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
                                                         : failure));
     }
   }
-  phase("Sstar", t0);
+  run.Phase("Sstar", t0);
+}
+
+/// The radius the certificate stands on (Rstar: Sstar, else Sreach) and Rc = Rstar + margin.
+void ChooseRstar(PipelineRun& run) {
+  Quantities& Q = run.Q;
+  const double margin = run.margin;
   // The certificate stands on Sstar when it is enclosed, else on Sreach (docs/theory.md 2.3.2).
   Q.Lhatstar = NewQuantity("Lhatstar");
   if (Q.Sstar.ok()) {
@@ -729,10 +813,18 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   }
   const double Sstar_hi = Q.Rstar;
   Q.Rc = (Interval(Sstar_hi) + Interval(margin)).upper();
+}
 
+/// 3. Lhatstar = sup over |x| <= Rstar of L.
+void ComputeLhatstar(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  const Objective& Lobj = run.Lobj;
+  Quantities& Q = run.Q;
+  const double Sstar_hi = Q.Rstar;
   // 3. Lhatstar = sup_{|x| <= Rstar} L.
-  t0 = Now();
-  const double lhatstar_share = deadline_share(0.08);
+  const double t0 = Now();
+  const double lhatstar_share = run.DeadlineShare("Lhatstar");
   if (std::isfinite(Q.Rstar)) {
     const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi),
                                  SearchOptions(o, lhatstar_share, "Lhatstar"));
@@ -740,14 +832,21 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.Lhatstar.enclosure = r.enclosure;
     Q.Lhatstar.witness = r.witness;
   }
-  phase("Lhatstar", t0);
+  run.Phase("Lhatstar", t0);
+}
 
+/// 4. LipL on B_Rc (Clarke bound over the pieces that can be active).
+void ComputeLipL(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const Problem& p = run.p;
+  const int n = run.n;
+  Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 4. LipL on B_Rc: max over possibly-active pieces of |grad_x G| (Clarke bound).
-  t0 = Now();
+  const double t0 = Now();
   Q.LipL = NewQuantity("LipL");
   Q.LipL.note = "sup over |x| <= Rc of |grad_x G| over the pieces that can be active (Clarke)";
-  const double lipl_share = deadline_share(0.08);
+  const double lipl_share = run.DeadlineShare("LipL");
   if (have_Rc) {
     Objective f;
     f.enclose = [&p](const IVec& b) { return p.EncloseGradientNorm(b); };
@@ -778,13 +877,21 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.LipL.enclosure = r.enclosure;
     Q.LipL.witness = r.witness;
   }
-  phase("LipL", t0);
+  run.Phase("LipL", t0);
+}
 
+/// 5. Lipf on B_Rc x U.
+void ComputeLipf(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const Problem& p = run.p;
+  const std::vector<Interval>& U = run.U;
+  Quantities& Q = run.Q;
+  const bool have_Rc = std::isfinite(Q.Rc);
   // 5. Lipf = sup over B_Rc x U of the spectral norm of df/dx.
-  t0 = Now();
+  const double t0 = Now();
   Q.Lipf = NewQuantity("Lipf");
   Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
-  const double lipf_share = deadline_share(0.05);
+  const double lipf_share = run.DeadlineShare("Lipf");
   if (have_Rc) {
     bool u_free = false;
     const BnbResult r = EncloseLipf(p, Q.Rc, SearchOptions(o, lipf_share, "Lipf"), &u_free);
@@ -793,13 +900,22 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.Lipf.enclosure = r.enclosure;
     Q.Lipf.witness = r.witness;
   }
-  phase("Lipf", t0);
+  run.Phase("Lipf", t0);
+}
 
+/// 6. Mtilde on B_Rc x U.
+void ComputeMtilde(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const Problem& p = run.p;
+  const int n = run.n;
+  const std::vector<Interval>& U = run.U;
+  Quantities& Q = run.Q;
+  const bool have_Rc = std::isfinite(Q.Rc);
   // 6. Mtilde = sup over B_Rc x U of |f|.
-  t0 = Now();
+  const double t0 = Now();
   Q.Mtilde = NewQuantity("Mtilde");
   Q.Mtilde.note = "sup over |x| <= Rc, u in U of |f(x, u)|";
-  const double mtilde_share = deadline_share(0.05);
+  const double mtilde_share = run.DeadlineShare("Mtilde");
   if (have_Rc) {
     Objective f;
     f.enclose = [&p, n](const IVec& b) {
@@ -836,8 +952,13 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.Mtilde.enclosure = r.enclosure;
     Q.Mtilde.witness = r.witness;
   }
-  phase("Mtilde", t0);
+  run.Phase("Mtilde", t0);
+}
 
+/// 7. shat = s - ehat - qhat.
+void ComputeShat(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  Quantities& Q = run.Q;
   // 7. shat = s - ehat - qhat (E10: the seed writes >= 0; > 0 is needed).
   Q.shat = NewQuantity("shat");
   Q.shat.enclosure = o.s - o.ehat - o.qhat;
@@ -845,12 +966,20 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   Q.shat.stopped_by = BudgetStop::kConverged;
   Q.shat.note = "s - ehat - qhat (E10)";
   if (!(Q.shat.enclosure.lower() > 0.0)) Q.problems.push_back("shat = s - ehat - qhat is not > 0");
+}
 
+/// 8. lhat = inf over shat <= |x| <= Rc of L.
+void ComputeLhatLower(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  const Objective& Lobj = run.Lobj;
+  Quantities& Q = run.Q;
+  const bool have_Rc = std::isfinite(Q.Rc);
   // 8. lhat = inf over shat <= |x| <= Rc of L.
-  t0 = Now();
+  const double t0 = Now();
   Q.lhat = NewQuantity("lhat");
   Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
-  const double lhat_share = deadline_share(0.08);
+  const double lhat_share = run.DeadlineShare("lhat");
   if (have_Rc && Q.shat.enclosure.lower() > 0.0 && Q.shat.enclosure.lower() < Q.Rc) {
     const BnbResult r = Minimize(Lobj, Region::Annulus(n, Q.shat.enclosure.lower(), Q.Rc),
                                  SearchOptions(o, lhat_share, "lhat"));
@@ -858,13 +987,20 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     Q.lhat.enclosure = r.enclosure;
     Q.lhat.witness = r.witness;
   }
-  phase("lhat", t0);
+  run.Phase("lhat", t0);
+}
 
+/// 9. sstar: the core radius.
+void ComputeSstarCore(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const int n = run.n;
+  const Objective& Lobj = run.Lobj;
+  Quantities& Q = run.Q;
   // 9. sstar = largest rho with sup_{|x| <= rho} L < lhat.lo / 4.
-  t0 = Now();
+  const double t0 = Now();
   Q.sstar = NewQuantity("sstar");
   Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
-  const double sstar_share2 = deadline_share(0.1);
+  const double sstar_share2 = run.DeadlineShare("sstar");
   if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
     const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
     const double phase_end = Now() + sstar_share2;
@@ -890,35 +1026,33 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
     if (rho_ok > 0.0) Q.sstar.enclosure = HullOf(rho_ok, rho_fail);
     else Q.problems.push_back("sstar: no ball with L < lhat/4 certified within the budget");
   }
-  phase("sstar", t0);
+  run.Phase("sstar", t0);
+}
 
+/// 10. wbar = inf over sstar/2 <= |x| <= Rc of w, with the counterexample sampling pass.
+void ComputeWbar(PipelineRun& run) {
+  const QuantityOptions& o = run.o;
+  const Problem& p = run.p;
+  const int n = run.n;
+  const std::vector<Interval>& U = run.U;
+  Quantities& Q = run.Q;
+  const bool have_Rc = std::isfinite(Q.Rc);
   // 10. wbar = inf over sstar/2 <= |x| <= Rc of w.
-  t0 = Now();
+  const double t0 = Now();
   Q.wbar = NewQuantity("wbar");
   Q.wbar.note =
       "inf of w(x) = -min_u D_{f(x,u)} L(x) over sstar.lo/2 <= |x| <= Rc (E1); lower end from "
       "inputs chosen per box, upper end from the enclosure over all of U";
-  const double wbar_share = deadline_share(0.25);
+  const double wbar_share = run.DeadlineShare("wbar");
   if (have_Rc && Q.sstar.ok()) {
     const double inner = (Interval(Q.sstar.enclosure.lower()) / Interval(2.0)).lower();
     const Region annulus = Region::Annulus(n, inner, Q.Rc);
     const double phase_end = Now() + wbar_share;
     // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
-    std::mt19937_64 gen(kWbarSamplingSeed);
-    std::normal_distribution<double> n01;
-    std::uniform_real_distribution<double> u01;
-    const int samples = 400 * n;
-    for (int k = 0; k < samples && !Q.violation && BeforeDeadline(phase_end, Q.wbar); ++k) {
-      Vec x(n);
-      for (int i = 0; i < n; ++i) x[i] = n01(gen);
-      const double nx = x.norm();
-      if (!(nx > 0.0)) continue;
-      x *= (inner + (Q.Rc - inner) * u01(gen)) / nx;
-      if (!annulus.CertainlyContains(x)) continue;
-      const Interval d = p.EncloseDini(PointBox(x), InputBox(p));
-      if (d.lower() >= 0.0)
-        Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), "sstar/2 <= |x| <= Rc"};
-    }
+    CounterexampleSampler sampler(kWbarSamplingSeed);
+    if (!Q.violation)
+      Q.violation = sampler.Search(p, inner, Q.Rc, annulus, 400 * n,
+                                   [&] { return BeforeDeadline(phase_end, Q.wbar); }, "sstar/2 <= |x| <= Rc");
     if (!Q.violation) {
       Objective f;
       f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
@@ -945,7 +1079,33 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
       Q.wbar.stopped_by = Worse(Q.wbar.stopped_by, BudgetStop::kConverged);
     }
   }
-  phase("wbar", t0);
+  run.Phase("wbar", t0);
+}
+
+}  // namespace
+
+Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
+  for (const Interval* v : {&o.S, &o.s, &o.ehat, &o.qhat})
+    if (!IsFinite(*v)) throw std::invalid_argument("ComputeQuantities: non-finite input");
+  if (!(o.S.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: S must be > 0");
+  if (!(o.s.lower() > 0.0)) throw std::invalid_argument("ComputeQuantities: s must be > 0");
+  if (o.ehat.lower() < 0.0 || o.qhat.lower() < 0.0)
+    throw std::invalid_argument("ComputeQuantities: ehat and qhat must be >= 0");
+  PipelineRun run(p, o);
+  EarlyCounterexampleSearch(run);
+  if (StopAtCounterexample(run)) return run.Q;
+  ComputeLhat(run);
+  ComputeSstar(run);
+  ChooseRstar(run);
+  ComputeLhatstar(run);
+  ComputeLipL(run);
+  ComputeLipf(run);
+  ComputeMtilde(run);
+  ComputeShat(run);
+  ComputeLhatLower(run);
+  ComputeSstarCore(run);
+  ComputeWbar(run);
+  Quantities& Q = run.Q;
   for (const Quantity* q : Q.All())
     if (!q->ok() && q->stop != "not run" && !q->informational)
       Q.problems.push_back(q->name + ": enclosure not finite (" + q->stop + ")");

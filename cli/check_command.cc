@@ -58,6 +58,50 @@ std::string Point(const bounds::Vec& x) {
   return s + ")";
 }
 
+/// "obc", "dia", "infc" (bounds/method.h): the values of --method.
+std::vector<std::string> MethodNames() {
+  std::vector<std::string> names;
+  for (bounds::Method m : bounds::kAllMethods) names.push_back(bounds::ToString(m));
+  return names;
+}
+
+/// "paper | sublevel | local": the registered constructions.
+std::string ConstructionIds() {
+  std::string ids;
+  for (const bounds::Construction* c : bounds::Constructions()) ids += (ids.empty() ? "" : " | ") + c->id();
+  return ids;
+}
+
+/// An interval's lower end (certified values: admissible below it), "-" when absent.
+std::string Down(const bounds::Interval& x) {
+  return bounds::IsEmpty(x) ? std::string("-") : bounds::FormatDown(x.lower(), 6);
+}
+
+/// The region of a claim in one cell: "B_S -> B_s" or "{L <= c} -> {L <= ell}" as far as known.
+std::string RegionText(const bounds::ClaimRegion& g) {
+  std::string out = bounds::IsEmpty(g.S) ? "?" : "|x| <= " + bounds::FormatDown(g.S.lower(), 6);
+  if (g.c && !bounds::IsEmpty(*g.c)) out += " (L <= " + bounds::FormatUp(g.c->upper(), 6) + ")";
+  out += " -> ";
+  out += bounds::IsEmpty(g.s) ? "?" : "|x| <= " + bounds::FormatUp(g.s.upper(), 6);
+  if (g.ell && !bounds::IsEmpty(*g.ell)) out += " (L <= " + bounds::FormatUp(g.ell->upper(), 6) + ")";
+  return out;
+}
+
+/// One row per construction run, side by side; the deciding one marked with '*'.
+void PrintConstructions(std::ostream& out, const bounds::CertifyResult& r) {
+  if (r.certificates.empty()) return;
+  const auto pad = [](std::string s, std::size_t w) { return s.size() < w ? s + std::string(w - s.size(), ' ') : s + " "; };
+  out << "\nconstructions (--construction " << r.construction << "; * decides the verdict)\n";
+  out << "  " << pad("construction", 14) << pad("verdict", 14) << pad("delta", 13) << pad("ebar", 13)
+      << pad("qbar", 13) << "region\n";
+  for (int i = 0; i < static_cast<int>(r.certificates.size()); ++i) {
+    const bounds::ConstructionResult& c = r.certificates[i];
+    out << (i == r.chosen ? "* " : "  ") << pad(c.construction, 14) << pad(bounds::ToString(c.certificate.verdict), 14)
+        << pad(Down(c.delta), 13) << pad(Down(c.ebar), 13) << pad(Down(c.qbar), 13) << RegionText(c.region)
+        << (c.certificate.reason.empty() ? "" : "  (" + c.certificate.reason + ")") << "\n";
+  }
+}
+
 void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   using bounds::FormatDown;
   using bounds::FormatUp;
@@ -127,47 +171,6 @@ void PrintResult(std::ostream& out, const bounds::CertifyResult& r) {
   }
   out << "  time " << FormatUp(r.seconds, 3) << " s\n";
   PrintConstructions(out, r);
-}
-
-/// "paper | sublevel | local": the registered constructions.
-std::string ConstructionIds() {
-  std::string ids;
-  for (const bounds::Construction* c : bounds::Constructions()) ids += (ids.empty() ? "" : " | ") + c->id();
-  return ids;
-}
-
-/// An interval's lower end (certified values: admissible below it), "-" when absent.
-std::string Down(const bounds::Interval& x) {
-  return bounds::IsEmpty(x) ? std::string("-") : bounds::FormatDown(x.lower(), 6);
-}
-
-/// The region of a claim in one cell: "B_S -> B_s" or "{L <= c} -> {L <= ell}" as far as known.
-std::string RegionText(const bounds::ClaimRegion& g) {
-  std::string out = bounds::IsEmpty(g.S) ? "?" : "|x| <= " + bounds::FormatDown(g.S.lower(), 6);
-  if (g.c && !bounds::IsEmpty(*g.c)) out += " (L <= " + bounds::FormatUp(g.c->upper(), 6) + ")";
-  out += " -> ";
-  out += bounds::IsEmpty(g.s) ? "?" : "|x| <= " + bounds::FormatUp(g.s.upper(), 6);
-  if (g.ell && !bounds::IsEmpty(*g.ell)) out += " (L <= " + bounds::FormatUp(g.ell->upper(), 6) + ")";
-  return out;
-}
-
-/// One row per construction run, side by side; the deciding one marked with '*'.
-void PrintConstructions(std::ostream& out, const bounds::CertifyResult& r) {
-  if (r.certificates.empty()) return;
-  const auto pad = [](std::string s, std::size_t w) { return s.size() < w ? s + std::string(w - s.size(), ' ') : s + " "; };
-  out << "
-constructions (--construction " << r.construction << "; * decides the verdict)
-";
-  out << "  " << pad("construction", 14) << pad("verdict", 14) << pad("delta", 13) << pad("ebar", 13)
-      << pad("qbar", 13) << "region
-";
-  for (int i = 0; i < static_cast<int>(r.certificates.size()); ++i) {
-    const bounds::ConstructionResult& c = r.certificates[i];
-    out << (i == r.chosen ? "* " : "  ") << pad(c.construction, 14) << pad(bounds::ToString(c.certificate.verdict), 14)
-        << pad(Down(c.delta), 13) << pad(Down(c.ebar), 13) << pad(Down(c.qbar), 13) << RegionText(c.region)
-        << (c.certificate.reason.empty() ? "" : "  (" + c.certificate.reason + ")") << "
-";
-  }
 }
 
 int ExitCode(bounds::Verdict v) {
@@ -285,7 +288,7 @@ int RunCheck(const CheckOptions& o) {
 const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   auto o = std::make_shared<CheckOptions>();
   root.add_option("--method", o->method, "obc | dia | infc (default obc)")
-      ->check(CLI::IsMember({"obc", "dia", "infc"}));
+      ->check(CLI::IsMember(MethodNames()));
   root.add_option("--construction", o->construction,
                   "which construction decides the verdict: " + ConstructionIds() +
                       " or best (every registered one runs; the certified one with the largest delta "

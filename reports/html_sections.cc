@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "bounds/method.h"
 #include "bounds/quantity_table.h"
 #include "reports/html_format.h"
 #include "reports/svg_plot.h"
@@ -275,6 +276,29 @@ std::string CurveLabel(const json& c, const std::string& fallback) {
   return label.empty() ? fallback : label;
 }
 
+/// The method's name in words.
+std::string MethodTitle(bounds::Method m) {
+  switch (m) {
+    case bounds::Method::kDia: return "Dini aiming (DiA)";
+    case bounds::Method::kInfc: return "inf-convolution (InfC)";
+    case bounds::Method::kObc: break;
+  }
+  return "optimization-based control (OBC)";
+}
+
+/// The method's control law (docs/theory.md 3.2-3.4).
+std::string ControlLaw(bounds::Method m) {
+  switch (m) {
+    case bounds::Method::kDia:
+      return "z* ∈ argmin over ‖z − x‖ = r of L(z);   κ(x) ∈ argmin over u ∈ U of ⟨f(x, u), x − z*⟩";
+    case bounds::Method::kInfc:
+      return "y_α(x) ∈ arginf over y of L(y) + ‖y − x‖²/(2α²);   ζ_α = (x − y_α)/α²;   "
+             "κ(x) ∈ arginf over u ∈ U of ⟨ζ_α, f(y_α, u)⟩";
+    case bounds::Method::kObc: break;
+  }
+  return "κ(x) ∈ argmin over u ∈ U of L(x + δ f(x, u))   (Euler prediction)";
+}
+
 }  // namespace
 
 const std::set<std::string>& RenderedTopLevelKeys() {
@@ -411,22 +435,13 @@ std::string HtmlProblemSection(const json& doc) {
     if (!rest.empty()) body += KeyValueTable(rest, {}, 1);
   }
   if (!method.empty()) {
-    static const std::map<std::string, std::string> laws = {
-        {"obc", "κ(x) ∈ argmin over u ∈ U of L(x + δ f(x, u))   (Euler prediction)"},
-        {"dia", "z* ∈ argmin over ‖z − x‖ = r of L(z);   κ(x) ∈ argmin over u ∈ U of ⟨f(x, u), x − z*⟩"},
-        {"infc", "y_α(x) ∈ arginf over y of L(y) + ‖y − x‖²/(2α²);   ζ_α = (x − y_α)/α²;   "
-                 "κ(x) ∈ arginf over u ∈ U of ⟨ζ_α, f(y_α, u)⟩"}};
-    static const std::map<std::string, std::string> names = {
-        {"obc", "optimization-based control (OBC)"}, {"dia", "Dini aiming (DiA)"},
-        {"infc", "inf-convolution (InfC)"}};
-    const auto name = names.find(method);
-    body += "<p>Method: <b class=\"method\">" +
-            EscapeHtml(name == names.end() ? method : name->second) + "</b>.</p>\n";
-    const auto law = laws.find(method);
+    // The document's method string is parsed once here (the edge); the rest switches on Method.
+    const std::optional<bounds::Method> m = bounds::ParseMethod(method);
+    body += "<p>Method: <b class=\"method\">" + EscapeHtml(m ? MethodTitle(*m) : method) + "</b>.</p>\n";
     body += "<div class=\"formula-block\">";
     body += "<div class=\"formula\">ẋ = f(x, u_k) + q(t),  u_k = κ(x̂(kδ)) held on [kδ, (k+1)δ),  "
             "x̂ = x + e,  ‖e‖ ≤ ē,  ‖q‖ ≤ q̄</div>";
-    if (law != laws.end()) body += "<div class=\"formula\">" + EscapeHtml(law->second) + "</div>";
+    if (m) body += "<div class=\"formula\">" + EscapeHtml(ControlLaw(*m)) + "</div>";
     body += "</div>\n";
   }
   if (params && params->is_object() && !params->empty()) {
@@ -643,10 +658,9 @@ std::string HtmlTable1Section(const json& doc) {
             "statement (docs/theory.md section 3.5), computed from the rigorous ends of the quantities. "
             "Upper limits are printed rounded down and lower limits rounded up, so every printed "
             "limit is itself admissible.</p>\n";
-    static const std::vector<std::string> method_order = {"dia", "obc", "infc"};
     std::vector<std::string> methods;
-    for (const auto& m : method_order) {
-      if (bounds->contains(m)) methods.push_back(m);
+    for (bounds::Method m : {bounds::Method::kDia, bounds::Method::kObc, bounds::Method::kInfc}) {
+      if (bounds->contains(bounds::ToString(m))) methods.push_back(bounds::ToString(m));
     }
     for (auto it = bounds->begin(); it != bounds->end(); ++it) {
       if (std::find(methods.begin(), methods.end(), it.key()) == methods.end()) methods.push_back(it.key());

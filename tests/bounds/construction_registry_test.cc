@@ -13,6 +13,7 @@
 
 #include "bounds/certify.h"
 #include "bounds/constructions/paper/paper_construction.h"
+#include "bounds/quantity_table.h"
 #include "tests/bounds/test_problems.h"
 
 namespace fbv::bounds {
@@ -136,6 +137,47 @@ TEST(ConstructionRegistryTest, APlantedViolationIsRefutedWithTheCounterexampleIn
   EXPECT_EQ(c.violation.x, r.counterexample->x);
   EXPECT_GT(c.violation.min_dini.lower(), 0.0);
   EXPECT_FALSE(c.in_band.has_value());  // the paper's construction has no band
+}
+
+TEST(QuantityTableTest, ListsThePipelineInOrderWithTheSidesItUses) {
+  // The order of Quantities::All() (the JSON, the text output and the findings follow it).
+  const Quantities none;
+  const std::vector<const Quantity*> all = none.All();
+  ASSERT_EQ(QuantityTable().size(), all.size());
+  const char* const ids[] = {"Lhat", "Sstar", "Sreach", "Lhatstar", "LipL", "Lipf", "Mtilde",
+                             "shat", "lhat", "sstar", "wbar"};
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(QuantityTable()[i].id, ids[i]);
+    EXPECT_FALSE(QuantityTable()[i].definition.empty()) << ids[i];
+    EXPECT_FALSE(QuantityTable()[i].theory.empty()) << ids[i];
+  }
+  // docs/theory.md 2.2: radii and constants are certified from above, the lower radii and wbar
+  // from below.
+  for (const char* id : {"Lhat", "Sstar", "Sreach", "Lhatstar", "LipL", "Lipf", "Mtilde"})
+    EXPECT_EQ(FindQuantityInfo(id)->side, RigorousSide::kUpper) << id;
+  for (const char* id : {"shat", "lhat", "sstar", "wbar"})
+    EXPECT_EQ(FindQuantityInfo(id)->side, RigorousSide::kLower) << id;
+  EXPECT_EQ(FindQuantityInfo("A2"), nullptr);
+  EXPECT_EQ(NewQuantity("wbar").side, RigorousSide::kLower);
+  EXPECT_EQ(NewQuantity("wbar").name, "wbar");
+  EXPECT_THROW(NewQuantity("nonsense"), std::logic_error);
+}
+
+TEST(QuantityTableTest, ThePipelineNamesAndSidesComeFromTheTable) {
+  auto p = test::MakeScalarLinear(0.0, "e1");
+  QuantityOptions o;
+  o.S = Interval(1.0);
+  o.s = Exact(2, 5);
+  o.ehat = Exact(1, 20);
+  o.qhat = Exact(1, 20);
+  o.max_boxes = 20000;
+  o.budget_seconds = std::numeric_limits<double>::infinity();
+  const Quantities q = ComputeQuantities(*p, o);
+  const std::vector<const Quantity*> all = q.All();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(all[i]->name, QuantityTable()[i].id);
+    EXPECT_EQ(all[i]->side, QuantityTable()[i].side) << all[i]->name;
+  }
 }
 
 /// The includes of every .h/.cc under `dir` (recursively), as "file: header" lines.
