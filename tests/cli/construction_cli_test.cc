@@ -85,3 +85,44 @@ TEST(ConstructionCliTest, HelpDocumentsTheOption) {
 }
 
 }  // namespace
+
+#include "reports/html_sections.h"
+#include "reports/report.h"
+
+namespace {
+
+TEST(ConstructionCliTest, ReportsRenderAnyConstructionFromTheGenericEntry) {
+  // A construction the report code has never heard of, with levels and a counterexample.
+  nlohmann::json doc = {{"command", "certify"}, {"schema_version", 1}, {"verdict", "CERTIFIED"},
+                        {"construction", "best"}, {"chosen", "banded"}};
+  const nlohmann::json e = {{"lo", 0.25}, {"hi", 0.25}};
+  doc["certificates"] = nlohmann::json::array(
+      {{{"construction", "paper"}, {"verdict", "REFUTED"}, {"reason", "no-decay-direction"}, {"method", "obc"},
+        {"region", {{"S", e}, {"s", e}, {"c", nullptr}, {"ell", nullptr}}}, {"delta", e}, {"ebar", nullptr},
+        {"qbar", nullptr}, {"controller", "OBC"},
+        {"counterexample", {{"x", {0.9}}, {"L", {{"lo", 49.9}, {"hi", 49.9}}}, {"in_band", false}}},
+        {"quantities", {{"wbar", {{"lo", -1.0}, {"hi", -0.5}, {"rigorous_side", "lower"}}}}},
+        {"findings", nlohmann::json::array({{{"check", "decay"}, {"verdict", "REFUTED"}, {"reason", "no-decay-direction"}}})}},
+       {{"construction", "banded"}, {"title", "A band construction"}, {"verdict", "CERTIFIED"}, {"reason", ""},
+        {"method", "obc"}, {"region", {{"S", e}, {"s", e}, {"c", {{"lo", 3.5}, {"hi", 3.5}}}, {"ell", e}}},
+        {"delta", {{"lo", 0.125}, {"hi", 0.125}}}, {"ebar", e}, {"qbar", e}, {"controller", "the band controller"},
+        {"counterexample", nullptr}, {"quantities", nlohmann::json::object()}, {"findings", nlohmann::json::array()}}});
+  const std::string html = fbv::reports::RenderHtml(doc);
+  EXPECT_NE(html.find("<section id=\"constructions\">"), std::string::npos);
+  EXPECT_NE(html.find("banded (decides the verdict)"), std::string::npos);
+  EXPECT_NE(html.find("A band construction"), std::string::npos);
+  EXPECT_NE(html.find("the band controller"), std::string::npos);
+  EXPECT_NE(html.find("region c"), std::string::npos);
+  EXPECT_NE(html.find("in_band"), std::string::npos);
+  EXPECT_NE(html.find("3.5"), std::string::npos);
+  // The keys are rendered by the section, not dumped under "Other data".
+  const std::string other = fbv::reports::HtmlOtherSection(doc);
+  EXPECT_EQ(other.find("certificates"), std::string::npos) << other;
+  const std::string md = fbv::reports::RenderMarkdown(doc);
+  EXPECT_NE(md.find("## Constructions"), std::string::npos) << md;
+  EXPECT_NE(md.find("The verdict is that of banded."), std::string::npos) << md;
+  EXPECT_NE(md.find("| banded | CERTIFIED |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| paper | REFUTED | no-decay-direction |"), std::string::npos) << md;
+}
+
+}  // namespace

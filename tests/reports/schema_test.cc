@@ -4,6 +4,7 @@
 // allOf, if/then/else).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -138,6 +139,63 @@ TEST(ResultSchemaTest, TheCommandsWriteTheFullProvenanceBlock) {
     EXPECT_FALSE(p["seeds"].empty()) << name;
     EXPECT_FALSE(p["phases"].empty()) << name;
   }
+}
+
+}  // namespace
+}  // namespace fbv::reports
+
+namespace fbv::reports {
+namespace {
+
+/// A certify document with one `certificates` entry as reports/certification_json.cc writes it.
+json WithCertificate() {
+  json doc = test::LoadFixture("certify_e1_certified.json");
+  const json enclosure = {{"lo", 0.01}, {"hi", 0.01}};
+  doc["construction"] = "best";
+  doc["chosen"] = "paper";
+  doc["schema_minor"] = 1;
+  doc["certificates"] = json::array({{{"construction", "paper"},
+                                      {"title", "The paper's construction"},
+                                      {"method", "obc"},
+                                      {"verdict", "CERTIFIED"},
+                                      {"reason", ""},
+                                      {"region", {{"S", enclosure}, {"s", enclosure}, {"c", nullptr}, {"ell", nullptr}}},
+                                      {"delta", enclosure},
+                                      {"ebar", enclosure},
+                                      {"qbar", nullptr},
+                                      {"controller", "OBC"},
+                                      {"counterexample", nullptr},
+                                      {"quantities", json::object()},
+                                      {"budget", {{"boxes", 10}, {"stopped_by", "converged"}, {"reproducible", true}}},
+                                      {"seconds", 0.1},
+                                      {"findings", json::array()}}});
+  return doc;
+}
+
+TEST(ResultSchemaTest, CertificatesAreDescribedAndChecked) {
+  const json& certificate = Schema()["$defs"]["certificate"];
+  for (const char* k : {"construction", "method", "verdict", "reason", "region", "delta", "ebar", "qbar",
+                        "controller", "counterexample", "quantities", "budget", "seconds", "findings"})
+    EXPECT_NE(std::find(certificate["required"].begin(), certificate["required"].end(), k),
+              certificate["required"].end())
+        << k;
+  EXPECT_EQ(Join(Errors(WithCertificate())), "");
+
+  json doc = WithCertificate();
+  doc["certificates"][0].erase("verdict");
+  EXPECT_EQ(Join(Errors(doc)), "/certificates/0: missing required key \"verdict\"\n");
+
+  doc = WithCertificate();
+  doc["certificates"][0]["region"]["c"] = {{"lo", 1.0}};
+  EXPECT_EQ(Join(Errors(doc)), "/certificates/0/region/c: missing required key \"hi\"\n");
+
+  doc = WithCertificate();
+  doc["certificates"][0]["counterexample"] = {{"x", {0.5}}, {"L", {{"lo", 0.2}, {"hi", 0.3}}}, {"in_band", "yes"}};
+  EXPECT_EQ(Join(Errors(doc)), "/certificates/0/counterexample/in_band: expected type [\"boolean\",\"null\"], got string\n");
+
+  doc = WithCertificate();
+  doc["certificates"][0]["budget"]["stopped_by"] = "patience";
+  EXPECT_EQ(Errors(doc).size(), 1u);
 }
 
 }  // namespace
