@@ -29,7 +29,7 @@ std::string RegisteredIds() {
 }  // namespace
 
 std::optional<std::string> CertifyOptions::Validate() const {
-  if (method != "obc" && method != "dia" && method != "infc")
+  if (!ParseMethod(method))
     return "--method must be obc, dia or infc (got '" + method + "')";
   if (construction != "best" && !FindConstruction(construction))
     return "--construction must be best or a registered construction (" + RegisteredIds() + "), got '" +

@@ -301,8 +301,9 @@ QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& o
   qo.parallel = o.parallel;
   qo.progress = o.progress;
   qo.stop_at_counterexample = o.stop_at_counterexample;
-  // OBC keeps a fifth of the budget for the A2 finite-step check.
-  qo.budget_seconds = o.method == "obc" ? 0.8 * o.budget_seconds : o.budget_seconds;
+  // A method with the A2 finite-step check (OBC) keeps a fifth of the budget for it.
+  const std::optional<Method> method = ParseMethod(o.method);
+  qo.budget_seconds = method && RulesOf(*method).finite_step_a2 ? 0.8 * o.budget_seconds : o.budget_seconds;
   if (o.max_boxes) qo.max_boxes = *o.max_boxes;
   return qo;
 }
