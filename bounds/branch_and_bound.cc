@@ -474,6 +474,8 @@ BnbResult Minimize(const Objective& f, const Region& region, const BnbOptions& o
   neg.enclose = [&f](const IVec& b) { return -f.enclose(b); };
   if (f.gradient) neg.gradient = [&f](const IVec& b) -> IVec { return -f.gradient(b); };
   if (f.at_point) neg.at_point = [&f](const Vec& p) { return -f.at_point(p); };
+  if (f.hessian) neg.hessian = [&f](const IVec& b) -> IMat { return -f.hessian(b); };
+  if (f.gradient_at_point) neg.gradient_at_point = [&f](const Vec& p) -> IVec { return -f.gradient_at_point(p); };
   BnbOptions no = o;
   if (o.threshold) no.threshold = -*o.threshold;
   if (o.stop_at_point) no.stop_at_point = -*o.stop_at_point;

@@ -95,6 +95,16 @@ struct Objective {
   std::function<IVec(const IVec&)> gradient;
   /// Optional: rigorous enclosure of f at a point (default: enclose of the point box).
   std::function<Interval(const Vec&)> at_point;
+  /// Optional: enclosure of the Hessian of f over the box (d x d, symmetric in value: entry (i, j)
+  /// encloses d^2 f / dx_i dx_j at every point of the box). Used by the second-order (Taylor) form
+  /// f(c) + g(c).(x - c) + 1/2 (x - c)^T H(X) (x - c) when BnbOptions::form selects it; with
+  /// `gradient` it also tightens the centred form. Only for C^2 functions on the box; a
+  /// nonsmooth f (min-type CLF) must leave it empty or return an empty/NaN matrix on boxes where
+  /// it is not C^2 (the engine then falls back to the first-order forms on that box).
+  std::function<IMat(const IVec&)> hessian;
+  /// Optional: rigorous enclosure of the gradient at a point (for the Taylor form's g(c); default:
+  /// `gradient` of the point box).
+  std::function<IVec(const Vec&)> gradient_at_point;
 };
 
 /// Budgets and tolerances. Defaults suit quick runs; callers pass their own.
