@@ -92,23 +92,19 @@ BENCHMARK(BM_Targets)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-// Break-even: an objective whose evaluation costs about `ns` nanoseconds (a dependent chain of
-// multiplications), 20,000 boxes on a 2-D box, serial rounds only (threads = 1) versus parallel
-// rounds forced (parallel_min_round_seconds = 0, threads = 2). The smallest cost at which the
-// second is faster is the break-even that BnbOptions::parallel_min_round_seconds encodes.
+// Break-even: an objective whose evaluation costs `work` dependent multiply-adds (about 1.3 ns
+// each), 20,000 boxes on a 2-D box, serial rounds (threads = 1) versus parallel rounds forced
+// (parallel_min_round_seconds = 0, threads = 2). The smallest cost at which the second is faster
+// is the break-even that BnbOptions::parallel_min_round_seconds encodes; us_per_box is wall time.
 void BM_BreakEven(benchmark::State& state) {
-  const long ns = state.range(0);
+  const long work = state.range(0);
   const int threads = static_cast<int>(state.range(1));
   Objective f;
-  f.enclose = [ns](const IVec& b) {
-    volatile double sink = 1.0;
-    double x = 1.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    while (std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() < ns)
-      x = x * 1.0000001 + 1e-9;
-    sink = x;
-    (void)sink;
-    return sin(b[0]) * cos(b[1]) + Interval(0.0) * Interval(x);
+  f.enclose = [work](const IVec& b) {
+    volatile double seed = 1.0;
+    double x = seed;
+    for (long k = 0; k < work; ++k) x = x * 1.0000001 + 1e-9;
+    return sin(b[0]) * cos(b[1]) + Interval(0.0) * Interval(std::min(x, 1.0));
   };
   IVec box(2);
   box << Interval(-3.0, 3.0), Interval(-3.0, 3.0);
@@ -118,14 +114,16 @@ void BM_BreakEven(benchmark::State& state) {
   o.max_boxes = 20000;
   o.max_seconds = std::numeric_limits<double>::infinity();
   o.parallel = threads > 1;
-  o.parallel_min_round_seconds = 0.0;
+  o.parallel_min_round_seconds = state.range(2) ? BnbOptions{}.parallel_min_round_seconds : 0.0;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   BnbResult r;
   for (auto _ : state) r = Maximize(f, Region::Box(box), o);
   state.counters["us_per_box"] = 1e6 * r.seconds / static_cast<double>(r.boxes_processed);
+  state.counters["par_rounds"] = static_cast<double>(r.parallel_rounds);
 }
 BENCHMARK(BM_BreakEven)
-    ->ArgsProduct({{0, 250, 500, 1000, 2000, 4000, 8000}, {1, 2}})
+    ->ArgsProduct({{0, 100, 300, 1000, 3000, 10000}, {1, 2}, {0}})
+    ->ArgsProduct({{0, 100, 300, 1000, 3000, 10000}, {2}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -24,9 +24,11 @@ struct BnbOptions {
   int batch = 64;             ///< boxes bisected per parallel round
   bool parallel = true;       ///< use all cores (oneTBB) when a round's work pays for it
   /// A round is evaluated on several threads only when its estimated work (children times the
-  /// mean seconds per box measured so far, in the calling thread) is at least this; cheaper
-  /// rounds run serially, where 2 threads were measured slower than 1 (bench/engine_bench.cc).
-  /// The choice never changes a result (fixed batches, slot order), only the time. 0: always.
+  /// mean CPU seconds per box of the last serial round, measured on the calling thread; every
+  /// 64th round of a parallel run is serial to measure again) is at least this; cheaper rounds
+  /// run serially, where waking the workers costs more than they save (bench/engine_bench.cc,
+  /// BM_BreakEven). The choice never changes a result (fixed batches, slot order), only the
+  /// time. 0: parallel whenever `parallel` is set.
   double parallel_min_round_seconds = 2e-4;
   bool mean_value = true;     ///< false: natural form only (overrides `form`)
   /// The bounding form (bounds/engine/policies.h). Default: today's centred form.

@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +33,14 @@ bool Gap(double lo, double hi, const BnbOptions& o) {
 
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// CPU seconds of the calling thread (not wall time: on a loaded machine the wall clock would
+/// count the time the thread waits for a core, and make every box look expensive).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace
 
@@ -61,11 +71,11 @@ BnbResult SearchSup(const Objective& f, const Region& region, const BnbOptions& 
     queue.push(std::move(e.node));
   };
 
-  const auto t_root = Clock::now();
+  const double t_root = ThreadCpuSeconds();
   Evaluated root = EvaluateBox(f, region, region.box, policy, lo);
-  // Mean seconds per box evaluation, measured in the last serial round on the calling thread.
+  // Mean CPU seconds per box evaluation, measured in the last serial round on the calling thread.
   // Decides only serial or parallel, never a result.
-  double box_seconds = SecondsSince(t_root);
+  double box_seconds = ThreadCpuSeconds() - t_root;
   if (!root.meets) {
     res.stop = BnbStop::kEmptyRegion;
     res.enclosure = Interval::empty();
@@ -146,13 +156,13 @@ BnbResult SearchSup(const Objective& f, const Region& region, const BnbOptions& 
     const bool remeasure = res.parallel_rounds > 0 && (res.parallel_rounds + res.serial_rounds) % 64 == 0;
     const bool go_parallel = threads > 1 && children.size() > 1 && !remeasure &&
                              box_seconds * n_children >= o.parallel_min_round_seconds;
-    const auto t_round = Clock::now();
+    const double t_round = ThreadCpuSeconds();
     if (go_parallel) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, children.size()), work);
       ++res.parallel_rounds;
     } else {
       work(tbb::blocked_range<size_t>(0, children.size()));
-      box_seconds = SecondsSince(t_round) / n_children;
+      box_seconds = (ThreadCpuSeconds() - t_round) / n_children;
       ++res.serial_rounds;
     }
     for (Evaluated& e : evaluated) absorb(e);
