@@ -8,7 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <regex>
+#include <set>
 #include <random>
 #include <vector>
 
@@ -429,6 +434,36 @@ TEST(EngineTest, TargetWbarLowerEndWithinOneInAMillion) {
     EXPECT_GE(r.enclosure.upper(), exact);
     EXPECT_GE(r.enclosure.lower(), exact * (1 - 1e-6));
   }
+}
+
+// bounds/engine/ depends only on the interval scalar, the vector types of problem.h, progress.h and
+// itself, in the order region <- objective <- policies <- options <- evaluate <- search (README.md).
+TEST(EngineTest, EngineIncludesPointOneWay) {
+  const std::filesystem::path dir = std::filesystem::path(FBV_SOURCE_DIR) / "bounds" / "engine";
+  const std::map<std::string, int> rank = {{"region", 0}, {"objective", 0}, {"policies", 1},
+                                           {"contractors", 1}, {"options", 2}, {"evaluate", 3},
+                                           {"search", 4}};
+  const std::set<std::string> outside = {"bounds/interval.h", "bounds/problem.h", "bounds/progress.h"};
+  const std::regex include(R"re(#include "([^"]+)")re");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string stem = entry.path().stem().string();
+    ASSERT_TRUE(rank.count(stem)) << "new engine file " << entry.path() << ": give it a rank here";
+    std::ifstream in(entry.path());
+    std::string line;
+    ++files;
+    while (std::getline(in, line)) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      const std::string target = m[1];
+      if (outside.count(target)) continue;
+      ASSERT_EQ(target.rfind("bounds/engine/", 0), 0u) << entry.path() << " includes " << target;
+      const std::string tstem = std::filesystem::path(target).stem().string();
+      ASSERT_TRUE(rank.count(tstem)) << target;
+      if (tstem != stem) EXPECT_LT(rank.at(tstem), rank.at(stem)) << entry.path() << " includes " << target;
+    }
+  }
+  EXPECT_GE(files, 9);
 }
 
 }  // namespace
