@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "bounds/branch_and_bound.h"
@@ -91,6 +92,24 @@ BENCHMARK(BM_Targets)
     ->Args({kWbar2D, 1, 1, 2, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// E4 LipL against the tolerance 10^-k: boxes for the centred and the second-order forms (with the
+// norm contractor), to see the order of convergence. Arguments: k, form.
+void BM_E4Tolerance(benchmark::State& state) {
+  BnbOptions o;
+  o.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  o.abs_tol = 0.0;
+  o.max_boxes = 4000000;
+  o.max_seconds = std::numeric_limits<double>::infinity();
+  o.form = static_cast<BoundingForm>(state.range(1));
+  o.contractors.push_back(NormContractor());
+  BnbResult r;
+  for (auto _ : state) r = Maximize(test::E4LipL(), Region::Ball(2, 1.0), o);
+  state.SetLabel(ToString(o.form) + " " + ToString(r.stop));
+  state.counters["boxes"] = static_cast<double>(r.boxes_processed);
+  state.counters["hi"] = r.enclosure.upper();
+}
+BENCHMARK(BM_E4Tolerance)->ArgsProduct({{4, 5, 6, 7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Break-even: an objective whose evaluation costs `work` dependent multiply-adds (about 1.3 ns
 // each), 20,000 boxes on a 2-D box, serial rounds (threads = 1) versus parallel rounds forced
