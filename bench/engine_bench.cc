@@ -45,19 +45,20 @@ Case Make(int p) {
 }
 
 // Arguments: problem, form (0 natural, 1 centred, 2 second-order), splitter (0 widest, 1 smear),
-// contractors (0 none, 1 norm, 2 norm + monotonicity), threads.
+// contractors (0 none, 1 norm, 2 norm + monotonicity, 3 and bound), threads.
 void BM_Engine(benchmark::State& state) {
   const int p = static_cast<int>(state.range(0));
   const Case c = Make(p);
   BnbOptions o;
-  o.rel_tol = 1e-6;
+  o.rel_tol = p == kWbar3D ? 1e-4 : 1e-6;  // 3-D: a coarser gap, so that every policy finishes
   o.abs_tol = 0.0;
-  o.max_boxes = 2000000;
+  o.max_boxes = p == kWbar3D ? 500000 : 2000000;
   o.max_seconds = std::numeric_limits<double>::infinity();
   o.form = static_cast<BoundingForm>(state.range(1));
   o.splitter = static_cast<Splitter>(state.range(2));
   if (state.range(3) >= 1) o.contractors.push_back(NormContractor());
   if (state.range(3) >= 2) o.contractors.push_back(MonotonicityContractor());
+  if (state.range(3) >= 3) o.contractors.push_back(BoundContractor());
   const int threads = static_cast<int>(state.range(4));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   o.parallel = threads > 1;
@@ -76,7 +77,7 @@ void EngineArgs(benchmark::internal::Benchmark* b) {
   for (int p : {kE4LipL, kLipLCross, kWbar1D, kWbar2D, kWbar3D})
     for (int form : {1, 2})
       for (int split : {0, 1})
-        for (int con : {0, 2})
+        for (int con : {0, 2, 3})
           for (int threads : {1, 2}) b->Args({p, form, split, con, threads});
   for (int p : {kE4LipL, kWbar2D}) b->Args({p, 0, 0, 0, 1});  // natural form, for reference
 }

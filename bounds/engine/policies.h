@@ -80,4 +80,12 @@ std::shared_ptr<const Contractor> NormContractor();
 /// never reduced (h is opaque: moving x_i may leave the band). Needs Objective::gradient.
 std::shared_ptr<const Contractor> MonotonicityContractor();
 
+/// Contraction against the current bound: the points of X where f cannot reach the lower bound
+/// lo of the context are removed, coordinate by coordinate, with the mean-value form
+/// f(x) <= f(c) + sum_j G_j(X) (x_j - c_j) (c the centre of X): where G_i(X) has one sign,
+/// f(x) >= lo needs max over g in G_i of g (x_i - c_i) >= lo - f(c) - sum_{j != i} sup G_j (X_j - c_j),
+/// a bound on x_i (outward rounded). The removed points have f < lo, a value attained in the
+/// region, so the sup is not lost. Needs Objective::gradient.
+std::shared_ptr<const Contractor> BoundContractor();
+
 }  // namespace fbv::bounds

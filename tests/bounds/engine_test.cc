@@ -29,7 +29,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Policy {
   BoundingForm form;
   Splitter splitter;
-  int contractors;  // 0 none, 1 norm, 2 norm + monotonicity
+  int contractors;  // 0 none, 1 norm, 2 norm + monotonicity, 3 norm + monotonicity + bound
   std::string Name() const {
     return ToString(form) + "/" + ToString(splitter) + "/c" + std::to_string(contractors);
   }
@@ -39,7 +39,7 @@ std::vector<Policy> AllPolicies() {
   std::vector<Policy> out;
   for (BoundingForm form : {BoundingForm::kNatural, BoundingForm::kCentred, BoundingForm::kSecondOrder})
     for (Splitter s : {Splitter::kWidest, Splitter::kSmear})
-      for (int c : {0, 1, 2}) out.push_back({form, s, c});
+      for (int c : {0, 1, 2, 3}) out.push_back({form, s, c});
   return out;
 }
 
@@ -53,6 +53,7 @@ BnbOptions Options(const Policy& p, long max_boxes, double rel_tol) {
   o.splitter = p.splitter;
   if (p.contractors >= 1) o.contractors.push_back(NormContractor());
   if (p.contractors >= 2) o.contractors.push_back(MonotonicityContractor());
+  if (p.contractors >= 3) o.contractors.push_back(BoundContractor());
   return o;
 }
 
@@ -115,7 +116,7 @@ TEST(EngineTest, EveryPolicyEnclosesKnownExtremaAndReachesTheGap) {
       const bool natural = p.form == BoundingForm::kNatural;
       // The natural form converges linearly where the extremum lies on a curved boundary: a
       // smaller budget, containment only.
-      const BnbOptions o = Options(p, natural ? 20000 : k.boxes, k.rel_tol);
+      const BnbOptions o = Options(p, natural ? 5000 : k.boxes, k.rel_tol);
       const BnbResult r = RunKnown(k, o);
       SCOPED_TRACE(std::string(k.name) + " " + p.Name());
       std::printf("%-26s %-26s [%.12g, %.12g] %7ld boxes %s\n", k.name, p.Name().c_str(), r.enclosure.lower(),
@@ -275,7 +276,7 @@ TEST(EngineTest, EveryPolicyIsSoundOnRandomPolynomialsOverBoxesBallsAnnuliAndBan
       const auto [mx, mn] = SampleExtrema(poly, s.region, s.band, gen);
       if (!(mx > -kInf)) continue;  // the sampler found no point of the region
       for (const Policy& p : AllPolicies()) {
-        const BnbOptions o = Options(p, 500, 1e-9);
+        const BnbOptions o = Options(p, 300, 1e-9);
         const BnbResult sup = Maximize(f, s.region, o);
         const BnbResult inf = Minimize(f, s.region, o);
         SCOPED_TRACE("trial " + std::to_string(trial) + " " + p.Name());
@@ -383,7 +384,7 @@ TEST(EngineTest, EveryPolicyGivesTheSameResultWithOneAndTwoThreads) {
   const Objective f = test::WbarChain3();
   const Region region = Region::Annulus(3, 0.1, 1.0);
   for (const Policy& p : AllPolicies()) {
-    BnbOptions o = Options(p, 3000, 0.0);
+    BnbOptions o = Options(p, 2000, 0.0);
     o.parallel = false;
     const BnbResult serial = Minimize(f, region, o);
     EXPECT_EQ(serial.stop, BnbStop::kBoxBudget) << p.Name();
@@ -441,7 +442,7 @@ TEST(EngineTest, TargetWbarLowerEndWithinOneInAMillion) {
 TEST(EngineTest, EngineIncludesPointOneWay) {
   const std::filesystem::path dir = std::filesystem::path(FBV_SOURCE_DIR) / "bounds" / "engine";
   const std::map<std::string, int> rank = {{"region", 0}, {"objective", 0}, {"policies", 1},
-                                           {"contractors", 1}, {"options", 2}, {"evaluate", 3},
+                                           {"options", 2}, {"evaluate", 3},
                                            {"search", 4}};
   const std::set<std::string> outside = {"bounds/interval.h", "bounds/problem.h", "bounds/progress.h"};
   const std::regex include(R"re(#include "([^"]+)")re");

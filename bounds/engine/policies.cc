@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "bounds/engine/policies.h"
 
@@ -118,7 +119,58 @@ class MonotonicityContractorImpl final : public Contractor {
   }
 };
 
+class BoundContractorImpl final : public Contractor {
+ public:
+  std::string name() const override { return "bound"; }
+  bool Contract(IVec& X, const ContractContext& ctx) const override {
+    const double lo = ctx.lower_bound;
+    if (!std::isfinite(lo) || !ctx.f.gradient) return true;
+    const int d = static_cast<int>(X.size());
+    const IVec G = ctx.f.gradient(X);
+    if (G.size() != d) return true;
+    Vec c(d);
+    for (int i = 0; i < d; ++i) c[i] = Mid(X[i]);
+    Interval fc;
+    if (ctx.f.at_point) {
+      fc = ctx.f.at_point(c);
+    } else {
+      IVec pb(d);
+      for (int i = 0; i < d; ++i) pb[i] = Interval(c[i]);
+      fc = ctx.f.enclose(pb);
+    }
+    if (!IsFinite(fc)) return true;
+    UpwardScope upward;
+    std::vector<double> s(d);
+    F S(0.0);
+    for (int i = 0; i < d; ++i) {
+      if (!IsFinite(G[i])) return true;
+      s[i] = (ToFast(G[i]) * (ToFast(X[i]) - F(c[i]))).upper();
+      S += F(s[i]);
+    }
+    for (int i = 0; i < d; ++i) {
+      const double a = G[i].lower(), b = G[i].upper();
+      if (!(a > 0.0 || b < 0.0) || Width(X[i]) == 0.0) continue;
+      // f(x) >= lo needs max_{g in G_i} g (x_i - c_i) >= t, t a lower bound of
+      // lo - f(c) - sum_{j != i} sup G_j (X_j - c_j).
+      const double t = -((F(fc.upper()) + (S - F(s[i]))) - F(lo)).upper();
+      double lo_i = X[i].lower(), hi_i = X[i].upper();
+      if (a > 0.0) {
+        const double dmin = (F(t) / F(t >= 0.0 ? b : a)).lower();
+        lo_i = std::max(lo_i, (F(c[i]) + F(dmin)).lower());
+      } else {
+        const double dmax = (F(t) / F(t >= 0.0 ? a : b)).upper();
+        hi_i = std::min(hi_i, (F(c[i]) + F(dmax)).upper());
+      }
+      if (!(lo_i <= hi_i)) return false;  // f < lo on all of X
+      X[i] = Interval(lo_i, hi_i, true);
+    }
+    return true;
+  }
+};
+
 }  // namespace
+
+std::shared_ptr<const Contractor> BoundContractor() { return std::make_shared<BoundContractorImpl>(); }
 
 std::shared_ptr<const Contractor> NormContractor() { return std::make_shared<NormContractorImpl>(); }
 std::shared_ptr<const Contractor> MonotonicityContractor() {
