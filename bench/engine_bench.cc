@@ -86,16 +86,19 @@ BENCHMARK(BM_Engine)->Apply(EngineArgs)->Unit(benchmark::kMillisecond)->Iteratio
 // The engine targets of issue 15 with the policies that reach them.
 void BM_Targets(benchmark::State& state) { BM_Engine(state); }
 BENCHMARK(BM_Targets)
-    ->Args({kE4LipL, 2, 0, 0, 1})
-    ->Args({kE4LipL, 2, 0, 0, 2})
+    ->Args({kE4LipL, 2, 0, 3, 1})
+    ->Args({kE4LipL, 2, 0, 3, 2})
     ->Args({kWbar1D, 1, 0, 0, 1})
     ->Args({kWbar2D, 1, 1, 2, 1})
     ->Args({kWbar2D, 1, 1, 2, 2})
+    ->Args({kWbar3D, 1, 1, 3, 1})
+    ->Args({kWbar3D, 1, 1, 3, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 // E4 LipL against the tolerance 10^-k: boxes for the centred and the second-order forms (with the
-// norm contractor), to see the order of convergence. Arguments: k, form.
+// norm contractor, and with the bound contractor too when the third argument is 1), to see the
+// order of convergence. Arguments: k, form, bound.
 void BM_E4Tolerance(benchmark::State& state) {
   BnbOptions o;
   o.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
@@ -104,13 +107,14 @@ void BM_E4Tolerance(benchmark::State& state) {
   o.max_seconds = std::numeric_limits<double>::infinity();
   o.form = static_cast<BoundingForm>(state.range(1));
   o.contractors.push_back(NormContractor());
+  if (state.range(2)) o.contractors.push_back(BoundContractor());
   BnbResult r;
   for (auto _ : state) r = Maximize(test::E4LipL(), Region::Ball(2, 1.0), o);
-  state.SetLabel(ToString(o.form) + " " + ToString(r.stop));
+  state.SetLabel(ToString(o.form) + (state.range(2) ? " +bound " : " ") + ToString(r.stop));
   state.counters["boxes"] = static_cast<double>(r.boxes_processed);
   state.counters["hi"] = r.enclosure.upper();
 }
-BENCHMARK(BM_E4Tolerance)->ArgsProduct({{4, 5, 6, 7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_E4Tolerance)->ArgsProduct({{4, 5, 6, 7, 8}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Break-even: an objective whose evaluation costs `work` dependent multiply-adds (about 1.3 ns
 // each), 20,000 boxes on a 2-D box, serial rounds (threads = 1) versus parallel rounds forced

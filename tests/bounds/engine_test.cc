@@ -405,6 +405,7 @@ TEST(EngineTest, EveryPolicyGivesTheSameResultWithOneAndTwoThreads) {
 // natural enclosure alone stalls on the circle of maximisers.
 TEST(EngineTest, TargetE4LipLAtOneInAMillionUnderAMillionBoxes) {
   BnbOptions o = Options({BoundingForm::kSecondOrder, Splitter::kWidest, 0}, 1000000, 1e-6);
+  o.contractors = {NormContractor(), BoundContractor()};
   const BnbResult r = Maximize(test::E4LipL(), Region::Ball(2, 1.0), o);
   std::printf("E4 LipL [%.17g, %.17g] %ld boxes\n", r.enclosure.lower(), r.enclosure.upper(), r.boxes_processed);
   EXPECT_EQ(r.stop, BnbStop::kConverged);
