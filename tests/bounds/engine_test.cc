@@ -438,6 +438,50 @@ TEST(EngineTest, TargetWbarLowerEndWithinOneInAMillion) {
   }
 }
 
+// The default policies (centred form, widest side, no contractor) and mean_value = false give
+// the closed engine's results bit for bit: the values below were printed (%a) by main's
+// bounds/branch_and_bound.cc at commit 0440abf for the same searches.
+TEST(EngineTest, DefaultPoliciesReproduceTheClosedEngineBitForBit) {
+  Objective f;
+  f.enclose = [](const IVec& b) {
+    return sin(Interval(7.0) * b[0]) * cos(Interval(5.0) * b[1]) + b[2] * b[3] - Square(b[1]);
+  };
+  f.gradient = [](const IVec& b) -> IVec {
+    IVec g(4);
+    g[0] = Interval(7.0) * cos(Interval(7.0) * b[0]) * cos(Interval(5.0) * b[1]);
+    g[1] = -Interval(5.0) * sin(Interval(7.0) * b[0]) * sin(Interval(5.0) * b[1]) - Interval(2.0) * b[1];
+    g[2] = b[3];
+    g[3] = b[2];
+    return g;
+  };
+  BnbOptions o;
+  o.rel_tol = 0.0;
+  o.abs_tol = 0.0;
+  o.max_boxes = 30000;
+  o.max_seconds = kInf;
+  struct Golden {
+    bool mean_value;
+    double sup_lo, sup_hi;
+    long boxes, queue;
+    double inf_lo, inf_hi;
+  };
+  const Golden golden[] = {
+      {false, 0x1.fd9b7a598836bp+1, 0x1.fd9f1437cd405p+1, 30119, 5882, -0x1.61376c8370225p+2, -0x1.60519f4b8206cp+2},
+      {true, 0x1.fd9cade767573p+1, 0x1.fd9ee7c45068fp+1, 30087, 3076, -0x1.61052868d6cc8p+2, -0x1.605f43b2c31c4p+2},
+  };
+  const Region region = Region::Annulus(3, 0.25, 2.0, {Interval(-1.0, 1.5)});
+  for (const Golden& g : golden) {
+    o.mean_value = g.mean_value;
+    const BnbResult sup = Maximize(f, region, o), inf = Minimize(f, region, o);
+    EXPECT_TRUE(SameBits(sup.enclosure.lower(), g.sup_lo)) << sup.enclosure.lower();
+    EXPECT_TRUE(SameBits(sup.enclosure.upper(), g.sup_hi)) << sup.enclosure.upper();
+    EXPECT_EQ(sup.boxes_processed, g.boxes);
+    EXPECT_EQ(sup.max_queue, g.queue);
+    EXPECT_TRUE(SameBits(inf.enclosure.lower(), g.inf_lo)) << inf.enclosure.lower();
+    EXPECT_TRUE(SameBits(inf.enclosure.upper(), g.inf_hi)) << inf.enclosure.upper();
+  }
+}
+
 // bounds/engine/ depends only on the interval scalar, the vector types of problem.h, progress.h and
 // itself, in the order region <- objective <- policies <- options <- evaluate <- search (README.md).
 TEST(EngineTest, EngineIncludesPointOneWay) {
