@@ -12,8 +12,9 @@
 /// per input when m <= 4, and the centre): the result is then a *candidate* (exact = false), an
 /// under-estimate of w in general (a minimum over a subset is larger).
 ///
-/// These are double computations (candidates, simulation, reports). For rigorous statements use
-/// EncloseDiniWithInput: w(x) >= -D_{f(x,u)} L(x) for every fixed u, so
+/// DecayAt and MinimizeOverInputs are double computations (candidates, simulation, reports). For
+/// rigorous statements use EncloseDecayRateOnBox (the mignitude bound, docs/theory.md 11.1), or
+/// EncloseDiniWithInput: w(x) >= -D_{f(x,u)} L(x) for every fixed u in U, so
 /// -EncloseDiniWithInput(p, box, u).upper() is a rigorous lower bound of w over the box.
 
 #include "bounds/interval.h"
@@ -42,5 +43,45 @@ DecayPoint DecayAt(const Problem& p, const Vec& x);
 /// Rigorous enclosure of {D_{f(x,u)} L(x) : x in box} for the fixed input u (Problem::EncloseDini
 /// with the point box u).
 Interval EncloseDiniWithInput(const Problem& p, const IVec& box, const Vec& u);
+
+// ---- The one implementation of "min over u in U of <g, f(x, u)>" (docs/theory.md 11.1) ---------
+
+/// The minimum over u in U of <g, f(x, u)> at one state, with a minimiser.
+struct InputMinimum {
+  double value = 0.0;  ///< min over U of <g, f(x, u)> (exact), or over candidates (exact = false)
+  Vec u;               ///< the minimising input (in U)
+  bool exact = false;  ///< true for control-affine f: the vertex/centre rule is the exact minimum
+};
+
+/// The minimiser of the linear function u -> <c, u> over the box U, coordinate by coordinate:
+/// u_j = lo_j where c_j > 0, hi_j where c_j < 0, the midpoint of U_j where c_j = 0 (or NaN).
+Vec VertexInput(const std::vector<Interval>& U, const Vec& c);
+
+/// The same rule for c known only as an interval vector (c_j(x) for x in a box): the vertex where
+/// c_j has one sign over the box, the midpoint of U_j where it may vanish. For a control-affine f
+/// this input attains -sum_j r_j mig(c_j) of the mignitude bound (docs/theory.md 11.1).
+Vec MignitudeInput(const std::vector<Interval>& U, const IVec& c);
+
+/// min over u in U of <g, f(x, u)>. Control-affine f = f0 + B u: <g, f(x, u*)> with
+/// u* = VertexInput(U, B(x)^T g), which equals <g, f0 + B u0> - sum_j r_j |(B^T g)_j| for the centre
+/// u0 and half-widths r of U (exact = true). Otherwise the minimum over the candidate set of the file
+/// comment (exact = false, an over-estimate of the minimum).
+/// @throws std::invalid_argument when x or g has the wrong dimension.
+InputMinimum MinimizeOverInputs(const Problem& p, const Vec& x, const Vec& g);
+
+/// Rigorous enclosure of {w(x) : x in box}, w(x) = -min_{u in U} D_{f(x,u)} L(x).
+///   upper end: -lo EncloseDini(box, U) (the minimum over U is at least the box minimum);
+///   lower end: the best of (a) the mignitude bound, for control-affine f with an interval B(X)
+///   (Problem::JacobianFu) and one gradient box G: -hi <G, f(X, u0)> + sum_j r_j mig((B^T G)_j(X));
+///   (b) -hi EncloseDini(box, u) for fixed inputs u in U: the mignitude input (vertex where
+///   every piece's B^T g has one sign over the box, the centre of U_j elsewhere; signs from B(X)
+///   when the model gives it, else from double values at the centre and the face centres, a
+///   candidate choice only) and the vertex input along each active gradient at the centre;
+///   (c) Problem::DecayRateLowerBound. Each is a rigorous lower bound (docs/theory.md 11.1), so
+///   the maximum is one. With several gradient boxes only fixed inputs common to all pieces are
+///   used: the contract of Problem::EncloseGradients (D_theta L(x) in the hull of <G_k, theta>)
+///   does not allow one input per piece. Empty when L has no gradient enclosure on the box; the
+///   lower end never exceeds the upper end.
+Interval EncloseDecayRateOnBox(const Problem& p, const IVec& box);
 
 }  // namespace fbv::bounds

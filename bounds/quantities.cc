@@ -1,5 +1,7 @@
 #include "bounds/quantities.h"
 
+#include "bounds/decay.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -461,22 +463,7 @@ ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, 
   return out;
 }
 
-Interval EncloseDecayRate(const Problem& p, const IVec& box) {
-  const IVec U = InputBox(p);
-  const Interval all = p.EncloseDini(box, U);
-  if (IsEmpty(all)) return Interval::empty();
-  const double w_upper = -all.lower();
-  Vec c(box.size());
-  for (int i = 0; i < box.size(); ++i) c[i] = Mid(box[i]);
-  double w_lower = p.DecayRateLowerBound(box);
-  if (std::isnan(w_lower)) w_lower = -kInf;
-  for (const Vec& u : DecayInputCandidates(p, c)) {
-    const Interval d = p.EncloseDini(box, PointBox(u));
-    if (!IsEmpty(d)) w_lower = std::max(w_lower, -d.upper());
-  }
-  if (std::isnan(w_upper)) return Interval::empty();
-  return Interval(std::min(w_lower, w_upper), w_upper, true);
-}
+Interval EncloseDecayRate(const Problem& p, const IVec& box) { return EncloseDecayRateOnBox(p, box); }
 
 Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
   const int n = p.n();

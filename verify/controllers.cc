@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "bounds/decay.h"
 #include "bounds/errors.h"
 #include "verify/endi_obc.h"
 #include "verify/ipopt_solver.h"
@@ -289,12 +290,9 @@ Vec MinimizeLinearOverU(const bounds::Problem& problem, const Vec& x, const Vec&
   const auto objective = [&](const Vec& u) { return g.dot(problem.F(x, u)); };
   if (path == SolverPath::kStructured) {
     if (problem.control_affine()) {
-      const Vec b = problem.InputMatrix(x).transpose() * g;
-      Vec u(b.size());
-      for (int i = 0; i < b.size(); ++i)
-        u[i] = b[i] > 0 ? box.lo[i] : (b[i] < 0 ? box.hi[i] : (box.lo[i] + box.hi[i]) / 2);
-      *value = objective(u);
-      return u;
+      const bounds::InputMinimum mi = bounds::MinimizeOverInputs(problem, x, g);
+      *value = mi.value;
+      return mi.u;
     }
     return MinimizeOverBox(objective, box, Vec(), value);
   }
