@@ -17,6 +17,10 @@
 /// EncloseDiniWithInput: w(x) >= -D_{f(x,u)} L(x) for every fixed u in U, so
 /// -EncloseDiniWithInput(p, box, u).upper() is a rigorous lower bound of w over the box.
 
+#include <optional>
+#include <vector>
+
+#include "bounds/branch_and_bound.h"
 #include "bounds/interval.h"
 #include "bounds/problem.h"
 
@@ -83,5 +87,43 @@ InputMinimum MinimizeOverInputs(const Problem& p, const Vec& x, const Vec& g);
 ///   does not allow one input per piece. Empty when L has no gradient enclosure on the box; the
 ///   lower end never exceeds the upper end.
 Interval EncloseDecayRateOnBox(const Problem& p, const IVec& box);
+
+
+// ---- Structure: radial reduction and the linear-quadratic bound (docs/theory.md 11.2-11.3) ------
+
+/// A problem certified, from its own rigorous enclosures, to be x' = A x + B u with L(x) =
+/// x^T H x / 2 on the ball of radius R and U symmetric about 0 (DetectLinearQuadratic).
+struct LinearQuadratic {
+  IMat A;                 ///< df/dx (point entries)
+  IMat B;                 ///< the input matrix, B e_j enclosed by f(0, e_j r_j) / r_j
+  IMat H;                 ///< the Hessian of L (point entries)
+  std::vector<double> r;  ///< half-widths of U (U_j = [-r_j, r_j])
+};
+
+/// The structure of docs/theory.md 11.2, proved from enclosures on the ball of radius R: the
+/// problem is control-affine, every U_j = [-r_j, r_j] with r_j > 0, JacobianFx over [-R, R]^n x U
+/// and EncloseHessian over [-R, R]^n have point entries, f(0, 0) = 0, L(0) = 0 and grad L(0) = 0.
+/// nullopt when any test fails (in particular for models without EncloseHessian).
+std::optional<LinearQuadratic> DetectLinearQuadratic(const Problem& p, double R);
+
+/// A rigorous lower bound of the least eigenvalue of every symmetric matrix in the interval
+/// matrix N (an interval Cholesky factorisation of N - sigma I succeeds, sigma just below the
+/// double estimate); -inf when no factorisation succeeds.
+double LeastEigenvalueLowerBound(const IMat& N);
+
+/// A rigorous lower bound of inf over |x| = t of w for a linear-quadratic problem (docs/theory.md
+/// 11.3): t^2 lambda_min(-(H A + A^T H)/2 + sum_j kappa_j beta_j beta_j^T), beta_j = H B e_j,
+/// kappa_j = r_j / (t |beta_j|) (|s| >= s^2 / T for |s| <= T). Also returns, in `candidate`, a
+/// state of norm about t where w is near the bound (the least eigenvector).
+double LinearQuadraticSphereBound(const LinearQuadratic& s, double t, Vec* candidate = nullptr);
+
+/// Enclosure of wbar = inf of w over {inner <= |x| <= outer} (the wbar phase of
+/// bounds/quantities.cc). For a linear-quadratic problem (DetectLinearQuadratic) with inner > 0:
+/// the eigenvalue bound on the two boundary spheres (docs/theory.md 11.3) and, unless it already
+/// meets the tolerance or the decision of `options`, branch and bound of EncloseDecayRateOnBox on
+/// the two shells inner <= |x| <= inner (1 + 1e-9) and outer (1 - 1e-9) <= |x| <= outer only (the
+/// radial reduction, docs/theory.md 11.2: the infimum over the annulus is the smaller of the two
+/// shells'). Otherwise branch and bound on the annulus. Both ends rigorous, as for Minimize.
+BnbResult MinimizeDecayRate(const Problem& p, double inner, double outer, const BnbOptions& options);
 
 }  // namespace fbv::bounds

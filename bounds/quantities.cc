@@ -916,11 +916,9 @@ Quantities ComputeQuantities(const Problem& p, const QuantityOptions& o) {
         Q.violation = DecayViolation{x, d, p.EncloseL(PointBox(x)), x.norm(), "sstar/2 <= |x| <= Rc"};
     }
     if (!Q.violation) {
-      Objective f;
-      f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "wbar");
       bo.stop_at_point = 0.0;  // a state with w <= 0 refutes (wbar > 0 is needed)
-      const BnbResult r = Minimize(f, annulus, bo);
+      const BnbResult r = MinimizeDecayRate(p, inner, Q.Rc, bo);  // bounds/decay.h
       Absorb(Q.wbar, r);
       Q.wbar.enclosure = r.enclosure;
       Q.wbar.witness = r.witness;
