@@ -19,6 +19,8 @@
 /// sqrt at 0 and log at 0 give unbounded (or NaN) derivatives, never a finite wrong one.
 /// FastInterval duals are valid only inside an UpwardScope (see interval.h).
 
+#include <string>
+#include <stdexcept>
 #include <Eigen/Core>
 
 #include <array>
@@ -317,14 +319,41 @@ Dual<T, N> Square(const Dual<T, N>& x) {
   return dual_detail::Scaled(dual_detail::Sq(x.v), T(T(2.0) * x.v), x);
 }
 
+/// Nested duals (second order, Dual<Dual<S>>): the innermost value, for sign tests at kinks.
+template <typename T>
+struct IsDualNumber : std::false_type {};
+template <typename S, int M>
+struct IsDualNumber<Dual<S, M>> : std::true_type {};
+template <typename T>
+const auto& InnermostValue(const T& x) {
+  if constexpr (IsDualNumber<T>::value) return InnermostValue(x.v);
+  else return x;
+}
+/// Sign of the innermost value of a nested dual: +1 / -1 when certain, 0 when it may vanish.
+template <typename T>
+int CertainSign(const T& x) {
+  const auto& v = InnermostValue(x);
+  if constexpr (kIsInterval<std::decay_t<decltype(v)>>) return v.lower() > 0.0 ? 1 : (v.upper() < 0.0 ? -1 : 0);
+  else return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0);
+}
+[[noreturn]] inline void SecondOrderKink(const char* op) {
+  throw std::domain_error(std::string("second-order dual: ") + op +
+                          " at a possible kink has no Hessian (use the first-order dual there)");
+}
+
 /// |x|. Interval: when 0 may be in x.v the derivative is hull(d, -d) (Clarke enclosure).
-/// double: derivative +d at x.v == 0.
+/// double: derivative +d at x.v == 0. Nested duals (second order): the branch where the sign is
+/// certain, else std::domain_error (no Hessian at a kink; same for min and max).
 template <typename T, int N>
 Dual<T, N> abs(const Dual<T, N>& x) {
   if constexpr (kIsInterval<T>) {
     if (x.v.lower() > 0.0) return x;
     if (x.v.upper() < 0.0) return -x;
     return dual_detail::HullGrad(T(boost::numeric::abs(x.v)), x, -x);
+  } else if constexpr (IsDualNumber<T>::value) {
+    const int sign = CertainSign(x.v);
+    if (sign == 0) SecondOrderKink("abs");
+    return sign > 0 ? x : -x;
   } else {
     return x.v < 0.0 ? -x : x;
   }
@@ -336,6 +365,10 @@ Dual<T, N> min(const Dual<T, N>& a, const Dual<T, N>& b) {
     if (a.v.upper() < b.v.lower()) return a;
     if (b.v.upper() < a.v.lower()) return b;
     return dual_detail::HullGrad(T(boost::numeric::min(a.v, b.v)), a, b);
+  } else if constexpr (IsDualNumber<T>::value) {
+    const int sign = CertainSign(T(a.v - b.v));
+    if (sign == 0) SecondOrderKink("min");
+    return sign < 0 ? a : b;
   } else {
     return b.v < a.v ? b : a;
   }
@@ -347,6 +380,10 @@ Dual<T, N> max(const Dual<T, N>& a, const Dual<T, N>& b) {
     if (a.v.lower() > b.v.upper()) return a;
     if (b.v.lower() > a.v.upper()) return b;
     return dual_detail::HullGrad(T(boost::numeric::max(a.v, b.v)), a, b);
+  } else if constexpr (IsDualNumber<T>::value) {
+    const int sign = CertainSign(T(a.v - b.v));
+    if (sign == 0) SecondOrderKink("max");
+    return sign > 0 ? a : b;
   } else {
     return b.v > a.v ? b : a;
   }

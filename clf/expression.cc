@@ -1,5 +1,11 @@
 #include "clf/expression.h"
 
+#include <string>
+
+#include <stdexcept>
+
+#include <optional>
+
 #include <cfenv>
 #include <cmath>
 #include <cstdlib>
@@ -650,6 +656,61 @@ Program ExpressionCompiler::Compile(const std::vector<NodeId>& outputs,
   for (NodeId o : outputs) p.outputs_.push_back(slot[o]);
   p.native_ = std::make_shared<NativeTier>();
   return p;
+}
+
+namespace {
+
+template <int N>
+std::optional<bounds::IMat> HessianWith(const Program& program, const bounds::IVec& box,
+                                        const std::vector<bounds::Interval>& rest, int output) {
+  using D1 = bounds::Dual<bounds::FastInterval, N>;
+  using D2 = bounds::Dual<D1, N>;
+  const int n = static_cast<int>(box.size());
+  bounds::UpwardScope upward;
+  std::vector<D2> in(static_cast<std::size_t>(program.num_inputs()));
+  for (int i = 0; i < n; ++i) {
+    const D1 xi = D1::Variable(bounds::ToFast(box[i]), i, n);
+    in[i] = D2::Variable(xi, i, n);
+  }
+  for (std::size_t k = 0; k < rest.size(); ++k) in[n + k] = D2(D1(bounds::ToFast(rest[k])));
+  std::vector<D2> out(static_cast<std::size_t>(program.num_outputs()));
+  std::vector<D2> work;
+  program.Eval(in.data(), out.data(), work);
+  const D2& l = out[static_cast<std::size_t>(output)];
+  bounds::IMat H(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const bool have = i < static_cast<int>(l.d.size()) && j < static_cast<int>(l.d[i].d.size());
+      H(i, j) = have ? bounds::ToInterval(l.d[i].d[j]) : bounds::Interval(0.0);
+      if (!bounds::IsFinite(H(i, j))) return std::nullopt;
+    }
+  return H;
+}
+
+}  // namespace
+
+std::optional<bounds::IMat> EncloseHessian(const Program& program, const bounds::IVec& box,
+                                           const std::vector<bounds::Interval>& rest, int output) {
+  const int n = static_cast<int>(box.size());
+  if (n == 0 || n + static_cast<int>(rest.size()) != program.num_inputs() || output < 0 ||
+      output >= program.num_outputs())
+    throw std::invalid_argument("EncloseHessian: the program has " + std::to_string(program.num_inputs()) +
+                                " inputs and " + std::to_string(program.num_outputs()) + " outputs; got " +
+                                std::to_string(n) + " + " + std::to_string(rest.size()) + " inputs, output " +
+                                std::to_string(output));
+  for (const Instruction& ins : program.code())
+    if (ins.op == OpCode::kAbs || ins.op == OpCode::kMin || ins.op == OpCode::kMax) return std::nullopt;
+  switch (n) {
+    case 1: return HessianWith<1>(program, box, rest, output);
+    case 2: return HessianWith<2>(program, box, rest, output);
+    case 3: return HessianWith<3>(program, box, rest, output);
+    case 4: return HessianWith<4>(program, box, rest, output);
+    case 5: return HessianWith<5>(program, box, rest, output);
+    case 6: return HessianWith<6>(program, box, rest, output);
+    case 7: return HessianWith<7>(program, box, rest, output);
+    case 8: return HessianWith<8>(program, box, rest, output);
+    default: return HessianWith<bounds::kDynamic>(program, box, rest, output);
+  }
 }
 
 }  // namespace fbv::clf

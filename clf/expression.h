@@ -38,9 +38,11 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <optional>
 #include <vector>
 
 #include "bounds/dual.h"
+#include "bounds/problem.h"
 #include "bounds/interval.h"
 #include "clf/native_program.h"
 
@@ -624,5 +626,14 @@ void Program::Run(const T* /*in*/, T* out, T* s, std::size_t first) const {
   }
   for (std::size_t k = 0; k < outputs_.size(); ++k) out[k] = s[outputs_[k]];
 }
+
+/// Second-order evaluation (issue 15): an enclosure, over the box, of the Hessian of output
+/// `output` with respect to the first box.size() inputs (the inputs beyond are held at `rest`,
+/// point or interval values), by forward mode over a dual of interval duals
+/// (bounds::Dual<bounds::Dual<FastInterval>>). nullopt when the program is not C^2 wherever it
+/// might be evaluated (it contains abs, min or max: their kinks make the Hessian a measure) or an
+/// entry is not finite (sqrt or a quotient whose argument may vanish on the box).
+std::optional<bounds::IMat> EncloseHessian(const Program& program, const bounds::IVec& box,
+                                           const std::vector<bounds::Interval>& rest = {}, int output = 0);
 
 }  // namespace fbv::clf
