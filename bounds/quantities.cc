@@ -1,5 +1,6 @@
 #include "bounds/quantities.h"
 
+#include "bounds/decay.h"
 #include "bounds/quantity_table.h"
 
 #include <algorithm>
@@ -462,22 +463,7 @@ ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, 
   return out;
 }
 
-Interval EncloseDecayRate(const Problem& p, const IVec& box) {
-  const IVec U = InputBox(p);
-  const Interval all = p.EncloseDini(box, U);
-  if (IsEmpty(all)) return Interval::empty();
-  const double w_upper = -all.lower();
-  Vec c(box.size());
-  for (int i = 0; i < box.size(); ++i) c[i] = Mid(box[i]);
-  double w_lower = p.DecayRateLowerBound(box);
-  if (std::isnan(w_lower)) w_lower = -kInf;
-  for (const Vec& u : DecayInputCandidates(p, c)) {
-    const Interval d = p.EncloseDini(box, PointBox(u));
-    if (!IsEmpty(d)) w_lower = std::max(w_lower, -d.upper());
-  }
-  if (std::isnan(w_upper)) return Interval::empty();
-  return Interval(std::min(w_lower, w_upper), w_upper, true);
-}
+Interval EncloseDecayRate(const Problem& p, const IVec& box) { return EncloseDecayRateOnBox(p, box); }
 
 namespace {
 
@@ -1054,11 +1040,9 @@ void ComputeWbar(PipelineRun& run) {
       Q.violation = sampler.Search(p, inner, Q.Rc, annulus, 400 * n,
                                    [&] { return BeforeDeadline(phase_end, Q.wbar); }, "sstar/2 <= |x| <= Rc");
     if (!Q.violation) {
-      Objective f;
-      f.enclose = [&p](const IVec& b) { return EncloseDecayRate(p, b); };
       BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "wbar");
       bo.stop_at_point = 0.0;  // a state with w <= 0 refutes (wbar > 0 is needed)
-      const BnbResult r = Minimize(f, annulus, bo);
+      const BnbResult r = MinimizeDecayRate(p, inner, Q.Rc, bo);  // bounds/decay.h
       Absorb(Q.wbar, r);
       Q.wbar.enclosure = r.enclosure;
       Q.wbar.witness = r.witness;
