@@ -1,10 +1,13 @@
 #include "bounds/constructions/registry.h"
 
+#include "bounds/constructions/sublevel/sublevel.h"
+
 namespace fbv::bounds {
 
 const std::vector<const Construction*>& Constructions() {
   // One line per construction, in the order they run and are reported.
   static const std::vector<const Construction*> all = {
+      &SublevelConstructionInstance(),
   };
   return all;
 }
