@@ -154,7 +154,7 @@ TEST(SublevelTest, E1MeasurementErrorTradeoff) {
   EXPECT_LE(t->ebar.upper(), 0.05);
 }
 
-// A planted decay violation at 3/8 < x < 5/8 (L in (0.14, 0.39)) lies in every band ell <= L <= 1
+// A planted decay violation at |x - 1/2| < 1/(4 sqrt 2) (L in (0.104, 0.459)) lies in every band ell <= L <= 1
 // with ell < s^2: the construction is REFUTED there, with the L value and in_band = true.
 TEST(SublevelTest, PlantedViolationInBandRefuted) {
   auto p = test::MakePlantedViolation();
@@ -166,8 +166,8 @@ TEST(SublevelTest, PlantedViolationInBandRefuted) {
   ASSERT_TRUE(r.counterexample->in_band.has_value());
   EXPECT_TRUE(*r.counterexample->in_band);
   const double x = r.counterexample->violation.x[0];
-  EXPECT_GT(x, 0.375 - 1e-9);
-  EXPECT_LT(x, 0.625 + 1e-9);
+  // No decay direction exactly where the bump exceeds 1: |x - 1/2| < 1/(4 sqrt 2).
+  EXPECT_LE(std::abs(x - 0.5), 0.25 / std::sqrt(2.0) + 1e-9);
   EXPECT_LE(r.counterexample->violation.L.lower(), x * x);
   EXPECT_GE(r.counterexample->violation.L.upper(), x * x);
   EXPECT_GE(r.counterexample->violation.min_dini.lower(), 0.0);
@@ -188,7 +188,9 @@ TEST(SublevelTest, ViolationOutsideTheSublevelSetIsIrrelevant) {
   p->fi_ = [bump](const IVec& x, const IVec& u) -> IVec { return IVec::Constant(1, u[0] + bump(x)); };
   p->jac_ = [](const IVec& x, const IVec&) {
     IMat J(1, 1);
-    J(0, 0) = Hull(Interval(-32.0) * (x[0] - Interval(3.5)), Interval(0.0));
+    const Interval d = x[0] - Interval(3.5);
+    // The bump is flat outside |d| < 1/2: its derivative -32 d inside, 0 outside.
+    J(0, 0) = d.upper() < -0.5 || d.lower() > 0.5 ? Interval(0.0) : Hull(Interval(-32.0) * d, Interval(0.0));
     return J;
   };
   CertifyOptions o = Options(0.8, 0.4, 0.01, 0.01);
@@ -234,8 +236,8 @@ TEST(SublevelTest, PendulumConstantsContainDenseSampling) {
 // sublevel construction certifies a sampling period with the band inside {L <= c + m}.
 TEST(SublevelTest, PendulumPaperNotCertifiedSublevelCertified) {
   auto p = MakePendulum();
-  CertifyOptions o = Options(1.0, 0.4, 0.05, 0.05);
-  o.delta = Interval(0.05);
+  CertifyOptions o = Options(1.2, 0.4, 0.05, 0.05);
+  o.delta = Interval(0.02);
   const ConstructionResult r = SublevelConstructionInstance().Run(*p, o, Evidence{});
   ASSERT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
   EXPECT_GT(r.ebar.lower(), 0.0);

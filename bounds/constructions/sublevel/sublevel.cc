@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -363,17 +364,58 @@ const SublevelSetup& SublevelEngine::Setup() {
   return st;
 }
 
-Interval SublevelEngine::Reach(double a, double rho) {
+Interval SublevelEngine::Reach(double a, const Interval& delta, const Interval& qbar, double rho) {
   const int n = p_.n();
-  Objective f;
-  f.enclose = [this, rho, n](const IVec& b) {
-    IVec inflated(n);
-    for (int i = 0; i < n; ++i) inflated[i] = b[i] + Interval(-rho, rho);
-    const Interval lo = p_.EncloseL(b), hi = p_.EncloseL(inflated);
-    if (IsEmpty(lo) || IsEmpty(hi)) return Interval::empty();
-    return Interval(std::min(lo.lower(), hi.upper()), hi.upper(), true);
+  const IVec U = InputBoxOf(p_);
+  // For x in a box X of Omega_a, one period moves the state by at most r_X := delta (M_X + qbar),
+  // M_X the sup of |f| over (X + [-rho, rho]^n) x U (it contains B_rho(x), inside K by (C3)).
+  // The function maximised is psi(x) = sup of L over B_{r_X}(x); over X it is at most
+  // min(L(X + [-r_X, r_X]^n), L(X) + G(X + [-r_X, r_X]^n) r_X) and at least L(X); at a point,
+  // at least the largest L at the centre and the corners of the box of half-width r_x / sqrt(n).
+  const auto inflate = [n](const IVec& b, double r) {
+    IVec out(n);
+    for (int i = 0; i < n; ++i) out[i] = b[i] + Interval(-r, r);
+    return out;
   };
-  const BnbResult r = Maximize(f, KRegion(a, false), Bnb("reach"));
+  const auto radius = [this, &U, inflate, delta, qbar, rho](const IVec& b) {
+    const Interval M(Norm(p_.F(inflate(b, rho), U)).upper());
+    const Interval r = delta * (M + qbar);
+    return std::isfinite(r.upper()) ? std::min(r.upper(), rho) : rho;
+  };
+  const auto upper = [this, inflate](const IVec& b, double r) {
+    if (!std::isfinite(r)) return kInf;
+    const IVec Xr = inflate(b, r);
+    double hi = p_.EncloseL(Xr).upper();
+    const Interval lip = p_.EncloseL(b) + Interval(p_.EncloseGradientNorm(Xr).upper()) * Interval(r);
+    if (!std::isnan(lip.upper())) hi = std::isnan(hi) ? lip.upper() : std::min(hi, lip.upper());
+    return hi;
+  };
+  Objective f;
+  f.enclose = [this, radius, upper](const IVec& b) {
+    const Interval lo = p_.EncloseL(b);
+    const double hi = upper(b, radius(b));
+    if (IsEmpty(lo) || std::isnan(hi) || !std::isfinite(hi)) return Interval::empty();
+    return Interval(std::min(lo.lower(), hi), hi, true);
+  };
+  f.at_point = [this, radius, upper, n](const Vec& x) {
+    const IVec xb = PointBox(x);
+    const double r = radius(xb);
+    const double hi = upper(xb, r);
+    double best = p_.EncloseL(xb).lower();
+    const int corners = n <= 6 && std::isfinite(r) ? (1 << n) : 0;
+    const double h = r / std::sqrt(static_cast<double>(n)) * (1.0 - 1e-12);
+    for (int k = 0; k < corners; ++k) {
+      Vec z = x;
+      for (int i = 0; i < n; ++i) z[i] += (k >> i) & 1 ? h : -h;
+      best = std::max(best, p_.EncloseL(PointBox(z)).lower());
+    }
+    if (std::isnan(hi) || !std::isfinite(hi) || std::isnan(best)) return Interval::empty();
+    return Interval(std::min(best, hi), hi, true);
+  };
+  BnbOptions bo = Bnb("reach");
+  bo.rel_tol = std::max(o_.tol, 1e-2);
+  bo.max_boxes = std::min<long>(bo.max_boxes, 1500L * p_.n());
+  const BnbResult r = Maximize(f, KRegion(a, false), bo);
   Account(r);
   if (r.stop == BnbStop::kEmptyRegion) return Interval(a);
   if (!std::isfinite(r.enclosure.upper())) return Interval::empty();
@@ -400,24 +442,28 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
                         "L > c + m on R <= |x| <= R + h (proven) and S <= R"));
   F.push_back(CheckLess("C3 margin", c + G * t.rho, cplus, "hypothesis-unmet:C3-margin",
                         "c + LipL (ebar + delta (Mtilde + qbar)) < c + m: every point a step touches lies in K"));
+  const double t_start = Now();
   const auto finish = [&] {
     const Certificate cert = Combine(F);
     t.certified = cert.verdict == Verdict::kCertified;
     t.reason = cert.reason;
     t.boxes = boxes_ - boxes0;
     t.stopped_by = stopped_by_;
+    if (std::getenv("FBV_SUBLEVEL_TRACE"))
+      std::fprintf(stderr, "sublevel trial delta %.6g ebar %.6g qbar %.6g: %s ell %.4g gamma %.3g, %ld boxes, %.3f s\n",
+                   delta.lower(), ebar.lower(), qbar.lower(), t.certified ? "CERTIFIED" : t.reason.c_str(), t.ell,
+                   IsFinite(t.gamma) ? t.gamma.lower() : std::nan(""), t.boxes, Now() - t_start);
     return t;
   };
   if (F.back().verdict != Verdict::kCertified) return finish();
 
   // ell: the largest level with Reach(Reach(ell)) < ell_s: first 0.98 top, else a bisection in
   // log scale between top 1e-8 and top (Reach is nondecreasing in the level).
-  const double rf = rho_f.upper();
   const double top = std::min(ells.lower(), st.c);
   Interval best1 = Interval::empty(), best2 = Interval::empty();
   const auto passes = [&](double level) {
-    const Interval l1 = Reach(level, rf);
-    const Interval l2 = IsFinite(l1) ? Reach(l1.upper(), rf) : Interval::empty();
+    const Interval l1 = Reach(level, delta, qbar, t.rho.upper());
+    const Interval l2 = IsFinite(l1) ? Reach(l1.upper(), delta, qbar, t.rho.upper()) : Interval::empty();
     if (!CertainlyLess(l2, ells)) return false;
     best1 = l1;
     best2 = l2;
@@ -493,10 +539,18 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
       }
     }
   }
+  // Point values: the bound at the point (both ends). Boxes are dropped only when their lower
+  // bound exceeds such a value, so min(lo, hi) bounds the lower ends of every box of the cover.
+  dec.at_point = [this, delta, ebar, qbar, rho, eps](const Vec& x) {
+    const Interval v = StepDecrement(p_, PointBox(x), delta, ebar, qbar, rho, eps);
+    return IsEmpty(v) ? v : Interval(v.lower());
+  };
   BnbOptions bo = Bnb("decrement");
   bo.threshold = 0.0;
-  const BnbResult r = Minimize(dec, band, bo);
+  BnbResult r = Minimize(dec, band, bo);
   Account(r);
+  if (!IsEmpty(r.enclosure))
+    r.enclosure = Interval(std::min(r.enclosure.lower(), r.enclosure.upper()), r.enclosure.upper(), true);
   t.rate = FromBnb("gamma", r, RigorousSide::kLower,
                    "inf over the band ell <= L <= c of the step decrement bound gamma(x) = delta r(B_ebar(x)) - "
                    "LipL_x ((2 + delta Lipf_x) ebar + delta qbar + Lipf_x (Mtilde_x + qbar) delta^2/2) - eps_opt, "
@@ -695,10 +749,13 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
   if (IsFinite(fin.gamma))
     res.quantities.push_back(Value("gamma", fin.gamma, RigorousSide::kLower, "decrement of L per step on the band"));
   std::vector<Finding> findings = fin.findings;
-  if (!best && fin.ell > 0.0) {
-    if (auto ce = eng.FindDecayViolation(fin.ell, st.c)) {
+  if (!best) {
+    // Every target level satisfies ell < ell_s ((C7)), so the band ell_s <= L <= c is part of the
+    // band of every sublevel construction with this S and s: a violation there refutes them all.
+    const double lo = fin.ell > 0.0 ? std::min(fin.ell, st.ells.enclosure.lower()) : st.ells.enclosure.lower();
+    if (auto ce = eng.FindDecayViolation(lo, st.c)) {
       Finding f;
-      f.check = "decay on the band ell <= L <= c";
+      f.check = "decay on the band of the sampled states, L <= c";
       f.verdict = Verdict::kRefuted;
       f.witness = ce->violation.x;
       f.margin = -ce->violation.min_dini;

@@ -81,8 +81,9 @@ class SublevelEngine {
                                             int steps = 8);
   /// Searches the decay band {lo <= L <= hi} (inside B_R) for a state without a decay direction.
   std::optional<Counterexample> FindDecayViolation(double lo, double hi);
-  /// Sup of L over z in B_rho(x), x in Omega_a cut with B_R (upper end rigorous).
-  Interval Reach(double a, double rho);
+  /// Reach(a): sup of L(z) over |z - x| <= delta (M_x + qbar), x in Omega_a cut with B_R, M_x the
+  /// sup of |f| over B_rho(x) x U (upper end rigorous). @pre a <= c and (C3) for rho.
+  Interval Reach(double a, const Interval& delta, const Interval& qbar, double rho);
   const Problem& problem() const { return p_; }
   double ehat() const { return ehat_; }
   double qhat() const { return qhat_; }
