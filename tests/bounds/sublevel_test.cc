@@ -238,12 +238,21 @@ TEST(SublevelTest, PendulumPaperNotCertifiedSublevelCertified) {
   auto p = MakePendulum();
   CertifyOptions o = Options(1.2, 0.4, 0.05, 0.05);
   o.delta = Interval(0.02);
+  const CertifyResult paper = Certify(*p, o);
+  ASSERT_EQ(paper.certificate.verdict, Verdict::kRefuted) << paper.certificate.reason;
+  ASSERT_TRUE(paper.counterexample.has_value());
   const ConstructionResult r = SublevelConstructionInstance().Run(*p, o, Evidence{});
   ASSERT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
   EXPECT_GT(r.ebar.lower(), 0.0);
   ASSERT_TRUE(r.region.c.has_value());
   ASSERT_TRUE(r.region.ell.has_value());
   EXPECT_LT(r.region.ell->upper(), r.region.c->lower());
+  // The paper's counterexample lies outside K = {L <= c + m}: no trajectory from B_S reaches it.
+  double cplus = 0.0;
+  for (const Quantity& q : r.quantities)
+    if (q.name == "c") cplus += q.enclosure.upper();
+    else if (q.name == "m") cplus += q.enclosure.upper();
+  EXPECT_GT(paper.counterexample->L.lower(), cplus);
 }
 
 // x' = sin x + u, L = x^2, S = 0.8, s = 0.4: a certified nominal delta far above the paper's.
