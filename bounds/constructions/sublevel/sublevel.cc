@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -669,13 +670,17 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
   res.method = ParseMethod(o.method).value_or(Method::kObc);
   res.controller = "OBC: u_k in argmin_{u in U} L(xhat_k + delta f(xhat_k, u)) with xhat_k = x_k + e_k, held on "
                    "[k delta, (k+1) delta); any input within 1e-9 (in L) of that minimum is covered";
-  SublevelEngine eng(p, o);
-  res.region.S = eng.Setup().S;
-  res.region.s = eng.Setup().s;
+  auto first = std::make_unique<SublevelEngine>(p, o, 0.5);
+  res.region.S = first->Setup().S;
+  res.region.s = first->Setup().s;
+  long boxes_other = 0;
+  BudgetStop stop_other = BudgetStop::kNotRun;
+  std::unique_ptr<SublevelEngine> chosen;
   const auto done = [&] {
-    res.budget.boxes = eng.boxes();
-    res.budget.stopped_by = eng.stopped_by();
-    res.budget.reproducible = eng.stopped_by() != BudgetStop::kSeconds;
+    const SublevelEngine& e = chosen ? *chosen : *first;
+    res.budget.boxes = e.boxes() + boxes_other;
+    res.budget.stopped_by = Worse(e.stopped_by(), stop_other);
+    res.budget.reproducible = res.budget.stopped_by != BudgetStop::kSeconds;
     res.seconds = Now() - t0;
     return res;
   };
@@ -689,6 +694,52 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
     res.certificate = Combine({f});
     return done();
   }
+  // The margin m = fraction c: 1/2 first; 2 as well when searching delta (a larger K allows a
+  // larger delta in (C3), at the price of larger constants), or when 1/2 certifies nothing.
+  std::optional<SublevelTrial> best;
+  std::optional<SublevelTrial> last;
+  const bool search = !o.delta || o.search_delta;
+  for (double fraction : {0.5, 2.0}) {
+    std::unique_ptr<SublevelEngine> eng = fraction == 0.5 ? std::move(first) : std::make_unique<SublevelEngine>(p, o, fraction);
+    if (fraction != 0.5 && !search && best) break;
+    const SublevelSetup& st = eng->Setup();
+    std::optional<SublevelTrial> b, l;
+    if (st.ok) {
+      const Interval ehat(eng->ehat()), qhat(eng->qhat());
+      if (!search) {
+        b = eng->LargestNoise(*o.delta, ehat, qhat);
+        if (!b) l = eng->Trial(*o.delta, ehat, qhat);
+      } else {
+        const double cap = o.search_delta ? kInf : p.defaults().delta;
+        for (double frac : {1.0, 0.25, 0.0625, 0.0}) {
+          b = eng->LargestDelta(Interval(ehat.lower() * frac), Interval(qhat.lower() * frac), cap);
+          if (b) break;
+        }
+        if (!b) {
+          const double d = o.delta ? o.delta->lower() : p.defaults().delta;
+          l = eng->Trial(Interval(d), Interval(0.0), Interval(0.0));
+        }
+      }
+    }
+    const auto better = [](const SublevelTrial& x, const SublevelTrial& y) {
+      return x.delta.lower() > y.delta.lower() ||
+             (x.delta.lower() == y.delta.lower() && x.ebar.lower() > y.ebar.lower());
+    };
+    const bool take = !chosen || (b && (!best || better(*b, *best)));
+    if (take) {
+      if (chosen) {
+        boxes_other += chosen->boxes();
+        stop_other = Worse(stop_other, chosen->stopped_by());
+      }
+      chosen = std::move(eng);
+      best = b;
+      last = l;
+    } else {
+      boxes_other += eng->boxes();
+      stop_other = Worse(stop_other, eng->stopped_by());
+    }
+  }
+  SublevelEngine& eng = *chosen;
   const SublevelSetup& st = eng.Setup();
   for (const Quantity* q : {&st.Lhat, &st.R, &st.LipL, &st.Lipf, &st.Mtilde, &st.ells})
     if (q->stop != "not run") res.quantities.push_back(*q);
@@ -700,22 +751,6 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
   res.quantities.push_back(Value("c", Interval(st.c), RigorousSide::kBoth, "start level: B_S inside {L <= c}"));
   res.quantities.push_back(Value("m", Interval(st.m), RigorousSide::kBoth, "level margin: K = {L <= c + m} in B_R"));
   const Interval ehat(eng.ehat()), qhat(eng.qhat());
-  std::optional<SublevelTrial> best;
-  std::optional<SublevelTrial> last;
-  if (o.delta && !o.search_delta) {
-    best = eng.LargestNoise(*o.delta, ehat, qhat);
-    if (!best) last = eng.Trial(*o.delta, ehat, qhat);
-  } else {
-    const double cap = o.search_delta ? kInf : p.defaults().delta;
-    for (double frac : {1.0, 0.25, 0.0625, 0.0}) {
-      best = eng.LargestDelta(Interval(ehat.lower() * frac), Interval(qhat.lower() * frac), cap);
-      if (best) break;
-    }
-    if (!best) {
-      const double d = o.delta ? o.delta->lower() : p.defaults().delta;
-      last = eng.Trial(Interval(d), Interval(0.0), Interval(0.0));
-    }
-  }
   if (best && tradeoff) {
     tradeoff->push_back({best->delta, best->ebar, best->qbar});
     for (double f : {0.5, 0.25, 0.125}) {
@@ -746,8 +781,6 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
   if (IsFinite(fin.ell1)) res.quantities.push_back(Value("ell1", fin.ell1, RigorousSide::kUpper, "Reach(ell)"));
   if (IsFinite(fin.ell2)) res.quantities.push_back(Value("ell2", fin.ell2, RigorousSide::kUpper, "Reach(ell1)"));
   if (fin.rate.stop != "not run") res.quantities.push_back(fin.rate);
-  if (IsFinite(fin.gamma))
-    res.quantities.push_back(Value("gamma", fin.gamma, RigorousSide::kLower, "decrement of L per step on the band"));
   std::vector<Finding> findings = fin.findings;
   if (!best) {
     // Every target level satisfies ell < ell_s ((C7)), so the band ell_s <= L <= c is part of the
