@@ -458,6 +458,40 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
   };
   if (F.back().verdict != Verdict::kCertified) return finish();
 
+  // Candidate pass (double sampling, never evidence): a sampled state of the band level <= L <= c
+  // whose decrement bound is <= 0 ends the trial (INCONCLUSIVE). The bound at a state does not
+  // depend on ell, so a failure above the largest possible ell fails every ell.
+  const double eps = kSublevelOptTolerance;
+  const double rho = t.rho.upper();
+  const auto sampled_failure = [&](double level) {
+    std::mt19937_64 gen(20251226);
+    std::uniform_real_distribution<double> U01(-1.0, 1.0);
+    const double Rr = st.R.enclosure.upper();
+    int tried = 0;
+    for (int k = 0; k < 4000 && tried < 300; ++k) {
+      Vec x(p_.n());
+      for (int i = 0; i < p_.n(); ++i) x[i] = Rr * U01(gen);
+      if (x.norm() > Rr) continue;
+      const double Lx = p_.L(x);
+      if (Lx < level || Lx > st.c) continue;
+      ++tried;
+      Vec xe(2 * p_.n());
+      for (int i = 0; i < p_.n(); ++i) {
+        xe[i] = x[i];
+        xe[p_.n() + i] = ebar.upper() * U01(gen);
+      }
+      const Interval v = StepDecrement(p_, PointBox(xe), delta, ebar, qbar, rho, eps);
+      if (!(v.lower() > 0.0)) {
+        F.push_back(Failed("C5 decrease", "hypothesis-unmet:C5-decrease:sampled",
+                           "the decrement bound gamma(x) is <= 0 at a sampled state of the band (a failed "
+                           "sufficient condition, not a refutation)"));
+        return true;
+      }
+    }
+    return false;
+  };
+  if (sampled_failure(0.98 * std::min(ells.lower(), st.c))) return finish();
+
   // ell: the largest level with Reach(Reach(ell)) < ell_s: first 0.98 top, else a bisection in
   // log scale between top 1e-8 and top (Reach is nondecreasing in the level).
   const double top = std::min(ells.lower(), st.c);
@@ -503,8 +537,6 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
   // (C5) decrease on the band of sampled states ell <= L <= c, with constants local to B_rho(x).
   t.ell_minus = (Interval(t.ell) - G * ebar).lower();
   t.band_hi = (c + G * ebar).upper();
-  const double eps = kSublevelOptTolerance;
-  const double rho = t.rho.upper();
   Objective dec;
   dec.enclose = [this, delta, ebar, qbar, rho, eps](const IVec& b) {
     return StepDecrement(p_, b, delta, ebar, qbar, rho, eps);
@@ -512,34 +544,7 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
   const std::vector<Interval> ebox(p_.n(), Interval(-ebar.upper(), ebar.upper()));
   const Region band =
       Region::Ball(p_.n(), st.R.enclosure.upper(), ebox).With(LevelOfL(p_, "band", t.ell, st.c));
-  // Candidate pass (double sampling, never evidence): a sampled state whose bound is <= 0 ends
-  // the trial early (INCONCLUSIVE, the bound fails there).
-  {
-    std::mt19937_64 gen(20251226);
-    std::uniform_real_distribution<double> U01(-1.0, 1.0);
-    const double Rr = st.R.enclosure.upper();
-    int tried = 0;
-    for (int k = 0; k < 4000 && tried < 300; ++k) {
-      Vec x(p_.n());
-      for (int i = 0; i < p_.n(); ++i) x[i] = Rr * U01(gen);
-      if (x.norm() > Rr) continue;
-      const double Lx = p_.L(x);
-      if (Lx < t.ell || Lx > st.c) continue;
-      ++tried;
-      Vec xe(2 * p_.n());
-      for (int i = 0; i < p_.n(); ++i) {
-        xe[i] = x[i];
-        xe[p_.n() + i] = ebar.upper() * U01(gen);
-      }
-      const Interval v = StepDecrement(p_, PointBox(xe), delta, ebar, qbar, rho, eps);
-      if (!(v.lower() > 0.0)) {
-        F.push_back(Failed("C5 decrease", "hypothesis-unmet:C5-decrease:sampled",
-                           "the decrement bound gamma(x) is <= 0 at a sampled state of the band (a failed "
-                           "sufficient condition, not a refutation)"));
-        return finish();
-      }
-    }
-  }
+  if (sampled_failure(t.ell)) return finish();
   // Point values: the bound at the point (both ends). Boxes are dropped only when their lower
   // bound exceeds such a value, so min(lo, hi) bounds the lower ends of every box of the cover.
   dec.at_point = [this, delta, ebar, qbar, rho, eps](const Vec& x) {
@@ -576,7 +581,8 @@ std::optional<SublevelTrial> SublevelEngine::LargestDelta(const Interval& ebar, 
   std::optional<SublevelTrial> best;
   double fail_above = top;
   double d = top;
-  for (int j = 0; j < 24; ++j) {
+  const int grid = ebar.upper() > 0.0 || qbar.upper() > 0.0 ? 14 : 24;
+  for (int j = 0; j < grid; ++j) {
     SublevelTrial t = Trial(Interval(d), ebar, qbar);
     if (t.certified) {
       best = std::move(t);
