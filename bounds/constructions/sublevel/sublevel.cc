@@ -617,7 +617,19 @@ std::optional<SublevelTrial> SublevelEngine::LargestNoise(const Interval& delta,
   SublevelTrial zero = Trial(delta, Interval(0.0), Interval(0.0));
   if (!zero.certified) return std::nullopt;
   std::optional<SublevelTrial> best = std::move(zero);
+  // Descend t by factors of 4 (down to 4^-6) to the first certified fraction, then bisect between
+  // it and the failed fraction above.
   double lo = 0.0, hi = 1.0;
+  for (double t = 0.25; t >= 1.0 / 4096.0; t *= 0.25) {
+    SublevelTrial tr = Trial(delta, Interval(ebar.lower() * t), Interval(qbar.lower() * t));
+    if (tr.certified) {
+      lo = t;
+      best = std::move(tr);
+      break;
+    }
+    hi = t;
+  }
+  if (lo == 0.0) return best;
   for (int k = 0; k < steps; ++k) {
     const double mid = 0.5 * (lo + hi);
     SublevelTrial t = Trial(delta, Interval(ebar.lower() * mid), Interval(qbar.lower() * mid));

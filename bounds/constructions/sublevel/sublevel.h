@@ -76,7 +76,8 @@ class SublevelEngine {
   /// Largest certified delta at (ebar, qbar) (coarse geometric grid below the closed-form cap of
   /// (C3), then bisection); nullopt when none. `cap`: delta never above it.
   std::optional<SublevelTrial> LargestDelta(const Interval& ebar, const Interval& qbar, double cap);
-  /// Largest certified t in [0, 1] with (t ebar, t qbar) at delta (bisection); nullopt when none.
+  /// Largest certified t in [0, 1] with (t ebar, t qbar) at delta (t = 1, 0, then 1/4, 1/16, ...,
+  /// 4^-6 down to the first certified, then `steps` bisections); nullopt when t = 0 fails.
   std::optional<SublevelTrial> LargestNoise(const Interval& delta, const Interval& ebar, const Interval& qbar,
                                             int steps = 8);
   /// Searches the decay band {lo <= L <= hi} (inside B_R) for a state without a decay direction.
