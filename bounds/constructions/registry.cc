@@ -1,6 +1,7 @@
 #include "bounds/constructions/registry.h"
 
 #include "bounds/constructions/paper/paper_construction.h"
+#include "bounds/constructions/sublevel/sublevel.h"
 
 namespace fbv::bounds {
 
@@ -8,6 +9,7 @@ const std::vector<const Construction*>& Constructions() {
   // One line per construction, in the order they run and are reported.
   static const std::vector<const Construction*> all = {
       &PaperConstruction::Instance(),
+      &SublevelConstructionInstance(),
   };
   return all;
 }
