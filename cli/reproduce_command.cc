@@ -96,13 +96,14 @@ void PrintTables(std::ostream& out, const verify::ReproduceResult& r) {
 void PrintFit(std::ostream& out, const reports::ReproduceFitReport& fit) {
   out << "\nFit of the candidate setups to the paper's Tables 3/4 (best first; median relative "
          "error over the cells; claims holding in every cell)\n";
-  out << "setup                                     err M    err D   claims\n";
-  const std::size_t shown = std::min<std::size_t>(fit.fits.size(), 12);
+  out << "setup                                     err M    err D   claims  diverged runs\n";
+  const std::size_t shown = fit.fits.size();
   for (std::size_t i = 0; i < shown; ++i) {
     const verify::SetupFit& f = fit.fits[i];
     out << std::left << std::setw(40) << verify::CanonicalSetupName(f.setup) << std::right
         << std::setprecision(3) << std::setw(8) << f.median_rel_error_M << " " << std::setw(8)
-        << f.median_rel_error_D << "   " << f.claims_holding << "/" << f.claims << "\n";
+        << f.median_rel_error_D << "   " << f.claims_holding << "/" << f.claims << "     "
+        << f.diverged_runs << "\n";
   }
   if (shown < fit.fits.size()) out << "(" << fit.fits.size() - shown << " more in the JSON)\n";
   out << std::setprecision(4);

@@ -149,7 +149,7 @@ json SimulateToJson(const std::string& problem, const verify::SimulationOptions&
               {"method", verify::MethodName(o.method)}};
   json params = ControllerJson(o.controller);
   params["ebar"] = o.ebar, params["qbar"] = o.qbar, params["T"] = o.T, params["runs"] = o.runs;
-  params["seed"] = o.seed, params["S"] = o.S, params["noise"] = o.noise_on_sphere ? "sphere" : "ball";
+  params["seed"] = o.seed, params["S"] = o.S, params["noise"] = verify::NoiseModelName(o);
   params["initial"] = o.initial_states.empty() ? "random" : "given";
   params["metric_mean"] = verify::MetricMeanName(o.metric.mean);
   params["metric_time"] = verify::MetricTimeName(o.metric.time);

@@ -304,6 +304,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       so.initial_states = fixed_states;
       so.metric = setup.metric;
       so.noise_on_sphere = setup.noise_on_sphere;
+      so.divergence_L = options.divergence_L;
       so.seed = options.seed;
       so.threads = 1;
       so.progress = options.progress;
@@ -313,6 +314,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options,
       cell.M = sim.M, cell.D = sim.D, cell.seconds_per_run = sim.seconds_per_run;
       for (const RunResult& run : sim.runs) {
         cell.diverged_runs += run.diverged;
+        if (run.diverged) cell.diverged_at.push_back((static_cast<double>(run.samples.size()) - 1) * job.delta);
         cell.runs_L_increased += run.first_L_increase >= 0;
         cell.max_final_norm = std::max(cell.max_final_norm, run.final_norm);
       }
@@ -396,6 +398,7 @@ std::vector<SetupFit> FitSetups(const FitOptions& options) {
       ro.setup.noise_on_sphere = sphere;
       ro.keep_curves = true;
       ro.progress = nullptr;
+      ro.divergence_L = options.divergence_L;
       const ReproduceResult grid = Reproduce(ro);
       for (double T : options.horizons)
         for (MetricMean mean : options.means)
@@ -412,6 +415,8 @@ std::vector<SetupFit> FitSetups(const FitOptions& options) {
               c.M = v.M, c.D = v.D;
             }
             fits.push_back(MeasureFit(setup, cells));
+            for (const ReproduceCell& c : cells)
+              for (double t : c.diverged_at) fits.back().diverged_runs += t <= T + 1e-9;
           }
     }
   std::stable_sort(fits.begin(), fits.end(), [](const SetupFit& a, const SetupFit& b) {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,9 @@ struct ReproduceOptions {
   double alpha = 0.1;
   int threads = 2;
   bool keep_curves = true;
+  /// Runs stop as diverged once L(x_k) exceeds this (SimulationOptions::divergence_L); they then
+  /// hold their last state in the curves. +inf (the default) runs every run to T.
+  double divergence_L = std::numeric_limits<double>::infinity();
   /// Optional progress reporter (not owned): phase "reproduce" counted in runs (cells x runs),
   /// with the detail "cells k/96" (for the seed's grid).
   bounds::Progress* progress = nullptr;
@@ -75,7 +79,8 @@ struct ReproduceCell {
   bool has_paper = false;
   double paper_M = 0, paper_D = 0;
   double seconds_per_run = 0;
-  int diverged_runs = 0;        ///< runs that left ||x|| <= 1e6
+  int diverged_runs = 0;        ///< runs that left ||x|| <= 1e6 (or exceeded divergence_L)
+  std::vector<double> diverged_at;  ///< the time at which each diverged run was stopped
   int runs_L_increased = 0;     ///< runs in which L rose over some sampling interval
   double max_final_norm = 0;    ///< the largest ||x^i(T)|| of the cell
   std::vector<double> times, mean_norm, std_norm;  ///< curves (when keep_curves)
@@ -126,6 +131,7 @@ struct SetupFit {
   int claims_agreeing = 0;             ///< claims where ours_holds == paper_holds
   int claim_cells_holding = 0, claim_cells = 0;  ///< summed over the claims (cells where it holds)
   int claims = 0;
+  int diverged_runs = 0;               ///< runs stopped as diverged by the candidate's T, summed over the cells
 };
 
 /// Options of FitSetups: the candidates are every combination of these.
@@ -136,6 +142,9 @@ struct FitOptions {
   std::vector<MetricMean> means{MetricMean::kNormOfMean, MetricMean::kMeanOfNorms};
   std::vector<MetricTime> times{MetricTime::kFinal, MetricTime::kTimeAverage};
   std::vector<bool> noise_on_sphere{false, true};
+  /// Runs whose L exceeds this stop as diverged (counted in SetupFit::diverged_runs): they are
+  /// far from every paper value and, unstopped, the slowest of the fit.
+  double divergence_L = 1e4;
 };
 
 /// The fit of every candidate setup, best (lowest score, then most claims) first. One grid is

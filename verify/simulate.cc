@@ -1,6 +1,8 @@
 #include "verify/simulate.h"
 
+#include <algorithm>
 #include <atomic>
+#include <limits>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
@@ -42,11 +44,19 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
   result.samples.push_back(x);
   result.L.push_back(problem.L(x));
   result.max_norm = x.norm();
+  const Integrator flow = exact ? Integrator::kExact : Integrator::kOdeint;
   for (int k = 0; k < steps; ++k) {
-    const Vec e = opt.ebar * NoiseSample(n, opt.seed, run, k, 0, opt.noise_on_sphere);
-    const Vec q = opt.qbar * NoiseSample(n, opt.seed, run, k, 1, opt.noise_on_sphere);
-    const ControlStep step = controller->Compute(x + e);
-    x = FlowOneStep(problem, x, step.u, q, delta, exact ? Integrator::kExact : Integrator::kOdeint);
+    Vec e, q;
+    ControlStep step;
+    if (opt.worst_case_noise) {
+      step = WorstCaseNoise(problem, *controller, x, opt.ebar, opt.qbar, delta, flow, opt.seed, run,
+                            k, &e, &q);
+    } else {
+      e = opt.ebar * NoiseSample(n, opt.seed, run, k, 0, opt.noise_on_sphere);
+      q = opt.qbar * NoiseSample(n, opt.seed, run, k, 1, opt.noise_on_sphere);
+      step = controller->Compute(x + e);
+    }
+    x = FlowOneStep(problem, x, step.u, q, delta, flow);
     result.samples.push_back(x);
     result.max_norm = std::max(result.max_norm, x.norm());
     if (!x.allFinite() || x.norm() > 1e6) {
@@ -54,6 +64,10 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
       break;
     }
     result.L.push_back(problem.L(x));
+    if (!(result.L.back() <= opt.divergence_L)) {
+      result.diverged = true;
+      break;
+    }
     if (result.first_L_increase < 0 && result.L[k + 1] > result.L[k] * (1 + 1e-9) + 1e-12)
       result.first_L_increase = k;
   }
@@ -63,6 +77,69 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
 }
 
 }  // namespace
+
+std::string NoiseModelName(const SimulationOptions& options) {
+  if (options.worst_case_noise) return "worst-case";
+  return options.noise_on_sphere ? "sphere" : "ball";
+}
+
+ControlStep WorstCaseNoise(const bounds::Problem& problem, Controller& controller, const Vec& x,
+                           double ebar, double qbar, double delta, Integrator integrator,
+                           std::uint64_t seed, int run, int step, Vec* e, Vec* q) {
+  const int n = problem.n();
+  Vec g;
+  EvalLWithGradient(problem, x, &g);
+  const double gn = g.norm();
+  const bool has_up = gn > 0 && std::isfinite(gn);
+  // Unit directions: +-grad L / |grad L| first (so that ties keep q along +grad L), the unit vectors,
+  // and the seeded sphere samples of this step.
+  const auto directions = [&](int kind) {
+    std::vector<Vec> d;
+    if (has_up) d.push_back(g / gn), d.push_back(-g / gn);
+    for (int i = 0; i < n; ++i) d.push_back(Vec::Unit(n, i)), d.push_back(-Vec::Unit(n, i));
+    const Vec r = NoiseSample(n, seed, run, step, kind, true);
+    d.push_back(r), d.push_back(-r);
+    return d;
+  };
+  const std::vector<Vec> e_dirs = ebar > 0 ? directions(0) : std::vector<Vec>{Vec::Zero(n)};
+  const std::vector<Vec> q_dirs = qbar > 0 ? directions(1) : std::vector<Vec>{Vec::Zero(n)};
+  ControlStep best;
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const Vec& de : e_dirs) {
+    ControlStep s = controller.Compute(x + ebar * de);
+    bool improved = false;
+    for (const Vec& dq : q_dirs) {
+      const Vec next = FlowOneStep(problem, x, s.u, qbar * dq, delta, integrator);
+      double l = problem.L(next);
+      if (!std::isfinite(l)) l = std::numeric_limits<double>::infinity();
+      if (l > worst || best.u.size() == 0) worst = l, *e = ebar * de, *q = qbar * dq, improved = true;
+    }
+    if (improved) best = std::move(s);
+  }
+  return best;
+}
+
+TargetReach CountTargetReach(const SimulationResult& result, double s, double settle_fraction) {
+  TargetReach t;
+  t.runs = static_cast<int>(result.runs.size());
+  const int steps = static_cast<int>(result.times.size()) - 1;
+  const int first = std::clamp(
+      static_cast<int>(std::ceil((1.0 - settle_fraction) * std::max(0, steps) - 1e-9)), 0,
+      std::max(0, steps));
+  for (int i = 0; i < t.runs; ++i) {
+    const RunResult& r = result.runs[i];
+    t.max_final_norm = std::max(t.max_final_norm, r.final_norm);
+    bool in = !r.diverged && !r.samples.empty();
+    if (r.diverged) ++t.diverged;
+    for (int k = first; in && k <= steps; ++k) {
+      const Vec& x = r.samples[std::min<std::size_t>(k, r.samples.size() - 1)];
+      if (!(x.norm() <= s)) in = false;
+    }
+    if (in) ++t.reached;
+    else if (t.first_failing_run < 0) t.first_failing_run = i;
+  }
+  return t;
+}
 
 std::string MetricMeanName(MetricMean mean) {
   return mean == MetricMean::kNormOfMean ? "norm-of-mean" : "mean-of-norms";
@@ -208,6 +285,7 @@ SimulationResult Simulate(const bounds::Problem& problem, const SimulationOption
   if (!(std::isfinite(opt.ebar) && opt.ebar >= 0)) throw bounds::UsageError("--ebar must be a finite number >= 0");
   if (!(std::isfinite(opt.qbar) && opt.qbar >= 0)) throw bounds::UsageError("--qbar must be a finite number >= 0");
   if (opt.runs < 1) throw bounds::UsageError("--runs must be at least 1");
+  if (!(opt.divergence_L > 0)) throw bounds::UsageError("the divergence bound on L must be > 0");
   if (!std::isfinite(opt.S)) throw bounds::UsageError("--S must be a finite number");
   if (!(opt.S > 0)) opt.S = problem.defaults().S;
   const bool exact = UseExact(problem, opt.integrator);

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,6 +78,12 @@ struct SimulationOptions {
   std::uint64_t seed = 1;        ///< seeds the initial states and the noise
   double S = 0.0;                ///< norm of the initial states; <= 0 means problem.defaults().S
   bool noise_on_sphere = false;  ///< draw e_k, q_k on the spheres (worst magnitude) instead
+  /// Worst-case noise (overrides noise_on_sphere; see WorstCaseNoise): e_k and q_k on the spheres,
+  /// the candidate pair that maximises L(x_{k+1}).
+  bool worst_case_noise = false;
+  /// Stop a run as diverged once L(x_k) exceeds this (besides ||x|| > 1e6 or non-finite); the
+  /// run then holds its last state for the curves. +inf (the default) never stops on L.
+  double divergence_L = std::numeric_limits<double>::infinity();
   Integrator integrator = Integrator::kAuto;
   int threads = 1;               ///< parallel runs (forced to 1 for the Ipopt path)
   std::vector<Vec> initial_states;  ///< when non-empty, used instead of generated ones
@@ -100,7 +107,7 @@ struct RunResult {
   /// first fails to decrease over a sampling interval.
   int first_L_increase = -1;
   double seconds = 0.0;      ///< wall time of this run
-  bool diverged = false;     ///< left ||x|| <= 1e6 or became non-finite (then stopped)
+  bool diverged = false;     ///< left ||x|| <= 1e6, became non-finite or exceeded divergence_L (then stopped)
 };
 
 /// The outcome of a campaign.
@@ -143,6 +150,32 @@ std::vector<Vec> InitialStates(int n, double S, int count, std::uint64_t seed);
 /// e_k (kind 0) or q_k (kind 1) of run `run` at step `step`: a unit-ball (or unit-sphere) sample
 /// that the caller scales by ebar or qbar. Depends only on (seed, run, step, kind).
 Vec NoiseSample(int n, std::uint64_t seed, int run, int step, int kind, bool on_sphere);
+
+/// "ball", "sphere" or "worst-case": the noise model of `options`.
+std::string NoiseModelName(const SimulationOptions& options);
+
+/// The worst-case noise of one step (docs/reproduction.md, "Empirical limits"): a one-step (greedy)
+/// adversary. The measurement error e on the sphere |e| = ebar and the disturbance q on |q| = qbar
+/// (held on the interval) are chosen jointly among the candidate directions +-grad L(x)/|grad L(x)|
+/// (q along +grad L pushes L up), +- the unit vectors and +- the seeded sphere sample of
+/// (seed, run, step): the pair whose input kappa(x + e) (from `controller`, which keeps its warm
+/// start from the last candidate) and flow give the largest L(x_{k+1}). No search over whole noise
+/// sequences. Writes the chosen noise into e and q and returns the chosen control step.
+ControlStep WorstCaseNoise(const bounds::Problem& problem, Controller& controller, const Vec& x,
+                           double ebar, double qbar, double delta, Integrator integrator,
+                           std::uint64_t seed, int run, int step, Vec* e, Vec* q);
+
+/// How many runs of `result` reached the target ball B_s and stayed: run i counts when
+/// ||x^i(k delta)|| <= s at every sample with k delta >= (1 - settle_fraction) T (the final
+/// sample always belongs to that tail) and it did not diverge.
+struct TargetReach {
+  int reached = 0;            ///< runs in B_s over the whole tail
+  int runs = 0;
+  int diverged = 0;           ///< runs stopped as diverged
+  double max_final_norm = 0;  ///< the largest ||x^i(T)|| (of the last state of a stopped run)
+  int first_failing_run = -1; ///< the first run that did not reach B_s, or -1
+};
+TargetReach CountTargetReach(const SimulationResult& result, double s, double settle_fraction = 0.25);
 
 /// Runs the campaign. Throws bounds::UsageError for invalid options.
 SimulationResult Simulate(const bounds::Problem& problem, const SimulationOptions& options);
