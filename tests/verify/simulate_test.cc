@@ -103,5 +103,33 @@ TEST(SimulateTest, BadOptionsAreUsageErrors) {
   EXPECT_ANY_THROW(Simulate(*p, o));
 }
 
+// DiA at delta = 0.5 escapes from seeded state 8 (docs/reproduction.md 3, max L 1.87e5): a bound on L
+// stops the run as diverged at the first sample above it; a bounded run is not touched.
+TEST(SimulateTest, DivergenceBoundOnLStopsEscapingRunsOnly) {
+  const auto p = clf::MakeProblem("endi");
+  SimulationOptions o;
+  o.method = Method::kDia;
+  o.controller.delta = 0.5;
+  o.T = 20;
+  const std::vector<Vec> states = InitialStates(5, p->defaults().S, 9, 1);
+  o.initial_states = {states[8], states[0]};
+  o.threads = 1;
+  const SimulationResult free_run = Simulate(*p, o);
+  o.divergence_L = 1e4;
+  const SimulationResult stopped = Simulate(*p, o);
+  EXPECT_FALSE(free_run.runs[0].diverged);
+  ASSERT_TRUE(stopped.runs[0].diverged);
+  const RunResult& r = stopped.runs[0];
+  EXPECT_LT(r.samples.size(), free_run.runs[0].samples.size());
+  EXPECT_GT(p->L(r.samples.back()), 1e4);
+  for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) EXPECT_LE(p->L(r.samples[k]), 1e4);
+  for (std::size_t k = 0; k < r.samples.size(); ++k) EXPECT_EQ(r.samples[k], free_run.runs[0].samples[k]);
+  EXPECT_FALSE(stopped.runs[1].diverged);
+  EXPECT_EQ(stopped.runs[1].samples.back(), free_run.runs[1].samples.back());
+  const TargetReach t = CountTargetReach(stopped, p->defaults().s);
+  EXPECT_EQ(t.diverged, 1);
+  EXPECT_EQ(t.first_failing_run, 0);
+}
+
 }  // namespace
 }  // namespace fbv::verify
