@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 
@@ -76,17 +78,23 @@ Vec MinimizeOverBox(const Fn& fn, const Box& box, const Vec& warm, double* value
   return best;
 }
 
-/// Deterministic pseudo-random unit directions (the same for every call).
-std::vector<Vec> FixedDirections(int n, int count) {
-  std::mt19937_64 rng(0x5eed + n);
-  std::normal_distribution<double> normal;
-  std::vector<Vec> dirs;
-  for (int c = 0; c < count; ++c) {
-    Vec d(n);
-    for (int i = 0; i < n; ++i) d[i] = normal(rng);
-    dirs.push_back(d.normalized());
+/// Deterministic pseudo-random unit directions (the same for every call), computed once per
+/// (n, count): seeding a mt19937_64 on every controller call cost more than the directions.
+const std::vector<Vec>& FixedDirections(int n, int count) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, int>, std::vector<Vec>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto [it, inserted] = cache.try_emplace({n, count});
+  if (inserted) {
+    std::mt19937_64 rng(0x5eed + n);
+    std::normal_distribution<double> normal;
+    for (int c = 0; c < count; ++c) {
+      Vec d(n);
+      for (int i = 0; i < n; ++i) d[i] = normal(rng);
+      it->second.push_back(d.normalized());
+    }
   }
-  return dirs;
+  return it->second;
 }
 
 /// Projected descent on the sphere ||z - x|| = r from z0 (Armijo backtracking, retraction by
