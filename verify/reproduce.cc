@@ -79,7 +79,7 @@ std::vector<ReproduceSetup> NamedSetups() {
   fitted.metric = {MetricMean::kMeanOfNorms, MetricTime::kTimeAverage};
   fitted.noise_on_sphere = false;
   fitted.description =
-      "the best-fitting of the candidates measured so far (docs/reproduction.md 2): all runs from "
+      "tied best of the 64 candidates of the fit, with the most claims (docs/reproduction.md 2): all runs from "
       "the paper's state, T = 10, M and D the mean and std of |x^i(t)| averaged over the samples "
       "of [0, T], noise uniform in the ball";
   return {documented, paper_state, fitted};
