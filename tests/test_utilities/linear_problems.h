@@ -175,7 +175,10 @@ inline LinearQuadratic RandomLinear(int n, unsigned seed = 15) {
 /// A generated problem as a built-in bounds::Problem: x' = A x + B u, U = [-1, 1]^m, L = x^T P x,
 /// with the optional JacobianFu and EncloseHessian (so that bounds::DetectLinearQuadratic applies;
 /// problem files give neither today).
-class LinearQuadraticProblem final : public bounds::Problem {
+class LinearQuadraticProblem final : public bounds::Problem,
+                               public bounds::ControlAffine,
+                               public bounds::JacobianFuEnclosure,
+                               public bounds::ClfHessian {
  public:
   explicit LinearQuadraticProblem(LinearQuadratic q) : q_(std::move(q)) {
     const int n = static_cast<int>(q_.A.rows()), m = static_cast<int>(q_.B.cols());
@@ -190,7 +193,6 @@ class LinearQuadraticProblem final : public bounds::Problem {
   int n() const override { return static_cast<int>(q_.A.rows()); }
   int m() const override { return static_cast<int>(q_.B.cols()); }
   const std::vector<bounds::Interval>& input_box() const override { return U_; }
-  bool control_affine() const override { return true; }
   bounds::ProblemDefaults defaults() const override {
     bounds::ProblemDefaults d;
     d.S = q_.S;
@@ -212,7 +214,7 @@ class LinearQuadraticProblem final : public bounds::Problem {
     return f;
   }
   bounds::IMat JacobianFx(const bounds::IVec&, const bounds::IVec&) const override { return Ai_; }
-  std::optional<bounds::IMat> JacobianFu(const bounds::IVec&, const bounds::IVec&) const override { return Bi_; }
+  bounds::IMat JacobianFu(const bounds::IVec&, const bounds::IVec&) const override { return Bi_; }
   bounds::Mat InputMatrix(const bounds::Vec&) const override { return q_.B; }
   bounds::ClfPoint EvalL(const bounds::Vec& x) const override {
     bounds::ClfPoint c;
@@ -238,7 +240,7 @@ class LinearQuadraticProblem final : public bounds::Problem {
     }
     return {g};
   }
-  std::optional<bounds::IMat> EncloseHessian(const bounds::IVec&) const override {
+  bounds::IMat EncloseHessian(const bounds::IVec&) const override {
     return (2.0 * q_.P).cast<bounds::Interval>();
   }
   const LinearQuadratic& data() const { return q_; }
