@@ -1,10 +1,14 @@
 #include "bounds/constructions/registry.h"
 
+#include "bounds/constructions/local/local_construction.h"
+
 namespace fbv::bounds {
 
 const std::vector<const Construction*>& Constructions() {
   // One line per construction, in the order they run and are reported.
+  static const local::LocalConstruction kLocal;
   static const std::vector<const Construction*> all = {
+      &kLocal,
   };
   return all;
 }
