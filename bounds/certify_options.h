@@ -39,6 +39,9 @@ struct CertifyOptions {
   /// bounds"): when set, a construction may search for the largest certified delta (ebar, qbar
   /// fixed) instead of certifying the given delta only. Off by default (one certification).
   bool search_delta = false;
+  /// The local construction (docs/theory.md 10.3) writes its certified input table (JSON, the
+  /// controller its claim covers) to this file when set and the table is complete.
+  std::string controller_out;
   /// A message for invalid options (unknown method, non-positive radii), nullopt when valid.
   std::optional<std::string> Validate() const;
 };

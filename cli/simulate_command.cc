@@ -3,6 +3,7 @@
 // measurement error and disturbance (docs/theory.md 6.3); prints M, D and the time per run.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 #include "reports/report.h"
 #include "reports/verify_json.h"
 #include "verify/simulate.h"
+#include "verify/table_controller.h"
 
 namespace fbv::cli {
 namespace {
@@ -33,6 +35,7 @@ struct SimulateCliOptions {
   std::string x0;  ///< "x1,...,xn"; implies --initial fixed
   std::string metric_mean = "norm-of-mean", metric_time = "final";
   std::string json_path, report_path;
+  std::string controller_path;  ///< certified input table (verify/table_controller.h)
   bool quiet = false;
   bool initial_given = false;
 };
@@ -60,6 +63,16 @@ int RunSimulate(const SimulateCliOptions& o) {
   so.S = o.S > 0 ? o.S : problem->defaults().S;
   so.threads = o.threads;
   so.metric = {verify::ParseMetricMean(o.metric_mean), verify::ParseMetricTime(o.metric_time)};
+  std::shared_ptr<const bounds::local::InputTable> table;
+  if (!o.controller_path.empty()) {
+    table = std::make_shared<bounds::local::InputTable>(verify::ReadInputTable(o.controller_path));
+    if (table->n != problem->n() || table->m != problem->m())
+      throw bounds::UsageError("--controller: the table's dimensions do not match problem '" + problem->name() + "'");
+    if (std::abs(table->delta - o.delta) > 1e-12 * table->delta)
+      std::cerr << "note: the table was certified for delta = " << table->delta << ", simulating delta = "
+                << o.delta << "\n";
+    so.make_controller = [table] { return std::make_unique<verify::TableController>(*table); };
+  }
   if (o.initial != "random" && o.initial != "fixed")
     throw bounds::UsageError("--initial must be random or fixed, not '" + o.initial + "'");
   if (!o.x0.empty() && o.initial_given && o.initial == "random")
@@ -129,6 +142,8 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
                   "final | time-average: M, D at T or averaged over the samples (default final)");
   sub->add_option("--threads", o->threads, "parallel runs (default 2; 1 with ipopt)")
       ->check(IntegerBetween(1, kMaxThreads));
+  sub->add_option("--controller", o->controller_path,
+                  "certified input table FILE (the local construction's JSON) as the feedback");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no summary on stdout, no progress on stderr");

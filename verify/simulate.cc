@@ -35,7 +35,7 @@ RunResult SimulateOne(const bounds::Problem& problem, const SimulationOptions& o
   const int n = problem.n();
   const double delta = opt.controller.delta;
   const int steps = static_cast<int>(std::llround(opt.T / delta));
-  auto controller = MakeController(problem, opt.method, opt.controller);
+  auto controller = opt.make_controller ? opt.make_controller() : MakeController(problem, opt.method, opt.controller);
   RunResult result;
   result.samples.reserve(steps + 1);
   Vec x = x0;

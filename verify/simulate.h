@@ -88,6 +88,9 @@ struct SimulationOptions {
   /// simulation (the Python module throws bounds::Cancelled on Ctrl-C). The other workers finish
   /// the run they are in, are joined, and the exception propagates; there is no result.
   std::function<void()> poll;
+  /// Optional: the feedback of every run (e.g. a certified input table, verify/table_controller.h)
+  /// instead of MakeController(method); called once per run.
+  std::function<std::unique_ptr<Controller>()> make_controller;
 };
 
 /// One trajectory.

@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <limits>
 #include <sstream>
 
@@ -719,12 +721,19 @@ ConstructionResult LocalConstruction::Run(const Problem& p, const CertifyOptions
                                           const Evidence& evidence) const {
   (void)evidence;
   LocalOptions o = FromCertifyOptions(p, options);
+  std::optional<LocalResult> r;
   if (options.search_delta) {
     const double d0 = Mid(o.delta);
-    auto best = LargestCertifiedDelta(p, o, d0 / 64.0, d0 * 8.0, 8);
-    if (best) return best->result;
+    r = LargestCertifiedDelta(p, o, d0 / 64.0, d0 * 8.0, 8);
   }
-  return CertifyLocal(p, o).result;
+  if (!r) r = CertifyLocal(p, o);
+  if (!options.controller_out.empty() && r->result.certificate.verdict == Verdict::kCertified) {
+    std::ofstream out(options.controller_out);
+    out << r->table.ToJson();
+    if (!out) throw std::invalid_argument("cannot write the controller table to '" + options.controller_out + "'");
+    r->result.controller += " (written to " + options.controller_out + ")";
+  }
+  return r->result;
 }
 
 }  // namespace fbv::bounds::local
