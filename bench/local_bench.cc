@@ -54,6 +54,12 @@ void Report(benchmark::State& state, const local::LocalResult& r) {
   state.counters["gamma"] = r.gamma;
   state.counters["c"] = r.c;
   state.counters["ell"] = r.ell;
+  state.counters["Delta_t"] = r.Delta_t;
+  state.counters["target_sup"] = r.target_sup;
+  state.counters["ell_s"] = r.ell_s;
+  std::string label = r.result.certificate.reason;
+  if (r.failing_L) label += " L in [" + std::to_string(r.failing_L->lower()) + ", " + std::to_string(r.failing_L->upper()) + "]";
+  state.SetLabel(label);
 }
 
 void Certify(benchmark::State& state, const fbv::bounds::Problem& p, const local::LocalOptions& o) {
@@ -86,6 +92,10 @@ void BM_LocalSinLargestDelta(benchmark::State& state) {
   const auto p = Sin();
   LargestDelta(state, *p, Options(0.8, 0.4, 0.1, 0.05, 0.05), 0.01, 2.0);
 }
+void BM_LocalSinAt(benchmark::State& state) {
+  const auto p = Sin();
+  Certify(state, *p, Options(0.8, 0.4, state.range(0) / 1000.0, 0.05, 0.05));
+}
 void BM_LocalPendulum(benchmark::State& state) {
   const auto p = Pendulum();
   Certify(state, *p, Options(1.0, 0.4, 0.1, 0.05, 0.05));
@@ -107,6 +117,7 @@ BENCHMARK(BM_LocalE1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalE1LargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSin)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSinLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LocalSinAt)->Arg(250)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulum)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulumLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalEndi)->Arg(20)->Arg(40)->Arg(86)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -197,6 +197,7 @@ FlowEnclosure EncloseFlow(const Problem& p, const IVec& X, const IVec& u, const 
     IVec D = IVec::Constant(n, Interval(0.0));
     IVec E = IVec::Constant(n, Interval(0.0));
     IVec Pall = X;
+    std::vector<IVec> pieceP, pieceE;
     bool ok = true;
     for (int i = 0; i < k && ok; ++i) {
       const IVec Xi = X + D;
@@ -205,6 +206,8 @@ FlowEnclosure EncloseFlow(const Problem& p, const IVec& X, const IVec& u, const 
         ok = false;
         break;
       }
+      pieceP.push_back(piece->P);
+      pieceE.push_back(D + piece->E);
       E = HullOf(E, D + piece->E);
       D = D + piece->D;
       Pall = HullOf(Pall, piece->P);
@@ -219,6 +222,8 @@ FlowEnclosure EncloseFlow(const Problem& p, const IVec& X, const IVec& u, const 
           r.excursion = Meet(r.excursion, E);
           r.endpoint = Meet(r.endpoint, X + D);
           r.substeps = k;
+          r.piece_apriori = pieceP;
+          r.piece_excursion = pieceE;
           return r;
         }
       }
@@ -229,6 +234,8 @@ FlowEnclosure EncloseFlow(const Problem& p, const IVec& X, const IVec& u, const 
     r.excursion = E;
     r.endpoint = Meet(X + D, Pall);
     r.substeps = k;
+    r.piece_apriori = std::move(pieceP);
+    r.piece_excursion = std::move(pieceE);
     return r;
   }
   return FlowEnclosure{};

@@ -24,6 +24,7 @@
 /// enclosures with their bounds using Certainly* comparisons.
 
 #include <optional>
+#include <vector>
 
 #include "bounds/problem.h"
 
@@ -64,6 +65,9 @@ struct FlowEnclosure {
   IVec displacement;      ///< contains x(delta) - x(0), the dependency on x(0) kept
   IVec excursion;         ///< contains x(t) - x(0) for every t in [0, delta]
   IVec endpoint;          ///< contains x(delta): (X + displacement) intersected with the chained box
+  /// Per piece i of [t_i, t_{i+1}]: an a-priori box P_i of x(t) and an enclosure of x(t) - x(0)
+  /// on the piece (the union is contained in apriori / excursion; finer for overshoot bounds).
+  std::vector<IVec> piece_apriori, piece_excursion;
   int substeps = 0;       ///< pieces used
   bool closed_form = false;  ///< true when the ClosedFormFlow capability was used
 };

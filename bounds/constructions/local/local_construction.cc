@@ -164,6 +164,7 @@ struct Setup {
   IVec D;               // domain box
   double c = 0.0, ell = 0.0, ell_s = 0.0;
   double min_width = 0.0;
+  double tail_goal = 0.0;  // ell + Delta is kept <= this (cells are refined until it holds)
   double Lb = 0.0;      // certified lower bound of L on the boundary of D
   double R = 0.0;
 };
@@ -197,7 +198,21 @@ StateCheck CheckStates(const Setup& s, const IVec& states, const Vec& u) {
     if (fe.ok && IsFinite(LY)) {
       const Interval dec = Decrement(p, Y, fe);
       const double decU = IsFinite(dec) ? dec.upper() : std::numeric_limits<double>::quiet_NaN();
-      const double dtU = SupDot(p.EncloseGradients(fe.apriori), fe.excursion);
+      // Inter-sample overshoot per piece: sup_t L(x(t)) - L(x) <= sup <Clarke gradients over P_i,
+      // x(t) - x(0) on piece i> (Lebourg; P_i contains x(0) only for i = 0, so the segment from
+      // x(0) to x(t) is covered by hull(Y, P_i)); and sup_t L(x(t)) <= sup L(P_i).
+      double dtU = -kInf, supLP = -kInf;
+      for (size_t i = 0; i < fe.piece_apriori.size(); ++i) {
+        const IVec Hi = flow::HullOf(Y, fe.piece_apriori[i]);
+        dtU = std::max(dtU, SupDot(p.EncloseGradients(Hi), fe.piece_excursion[i]));
+        const Interval LPi = p.EncloseL(fe.piece_apriori[i]);
+        supLP = std::max(supLP, IsFinite(LPi) ? LPi.upper() : kInf);
+      }
+      if (fe.piece_apriori.empty()) {
+        dtU = SupDot(p.EncloseGradients(fe.apriori), fe.excursion);
+        const Interval LP = p.EncloseL(fe.apriori);
+        supLP = IsFinite(LP) ? LP.upper() : kInf;
+      }
       const bool band = LY.upper() >= s.ell;
       const bool corepart = LY.lower() <= s.ell;
       ok = std::isfinite(decU) && std::isfinite(dtU);
@@ -219,11 +234,12 @@ StateCheck CheckStates(const Setup& s, const IVec& states, const Vec& u) {
         core = LY.upper() + decU;
         if (IsFinite(Lend)) core = std::min(core, Lend.upper());
       }
+      if (ok && corepart) ok = core <= s.tail_goal;
       if (ok) {
         dt = std::max(0.0, dtU);
-        const Interval LP = p.EncloseL(fe.apriori);
-        sup_t = LY.upper() + dt;
-        if (IsFinite(LP)) sup_t = std::min(sup_t, LP.upper());
+        sup_t = std::min(LY.upper() + dt, supLP);
+        // Target (S5) locally: states that can be samples after the band must stay below ell_s.
+        if (LY.lower() <= s.tail_goal) ok = sup_t < s.ell_s;
       }
     }
     if (ok) {
@@ -610,6 +626,7 @@ LocalResult CertifyLocal(const Problem& p, const LocalOptions& o) {
     s.c = c;
     s.ell = std::min(o.ell_fractions[k] * ell_s, c);
     s.ell_s = ell_s;
+    s.tail_goal = std::min(c, s.ell + 0.5 * (ell_s - s.ell));
     s.min_width = min_width;
     s.Lb = Lb;
     s.R = R;

@@ -77,7 +77,13 @@ struct LocalOptions {
   /// Sub-boxes of U for the refutation check.
   int refute_boxes = 4096;
   bool parallel = true;
-  flow::FlowOptions flow;
+  /// Flow enclosure options; at least 4 pieces, so that the inter-sample overshoot is bounded
+  /// piece by piece.
+  flow::FlowOptions flow = [] {
+    flow::FlowOptions f;
+    f.substeps = 4;
+    return f;
+  }();
 };
 
 /// The result with the table and the constants of the certificate.
