@@ -96,20 +96,33 @@ void BM_LocalSinAt(benchmark::State& state) {
   const auto p = Sin();
   Certify(state, *p, Options(0.8, 0.4, state.range(0) / 1000.0, 0.05, 0.05));
 }
+/// A point of the delta-versus-ebar curve: the largest certified delta at ebar = arg / 1000.
+void BM_LocalSinCurve(benchmark::State& state) {
+  const auto p = Sin();
+  LargestDelta(state, *p, Options(0.8, 0.4, 0.1, state.range(0) / 1000.0, 0.05), 0.01, 2.0);
+}
 void BM_LocalPendulum(benchmark::State& state) {
   const auto p = Pendulum();
   Certify(state, *p, Options(1.0, 0.4, 0.1, 0.05, 0.05));
 }
 void BM_LocalPendulumLargestDelta(benchmark::State& state) {
   const auto p = Pendulum();
-  LargestDelta(state, *p, Options(1.0, 0.4, 0.1, 0.05, 0.05), 0.005, 1.0);
+  local::LocalOptions o = Options(1.0, 0.4, 0.1, 0.05, 0.05);
+  o.max_cells = 30000;
+  LargestDelta(state, *p, o, 0.01, 0.5);
+}
+void BM_LocalPendulumAt(benchmark::State& state) {
+  const auto p = Pendulum();
+  local::LocalOptions o = Options(1.0, 0.4, state.range(0) / 1000.0, 0.05, 0.05);
+  o.max_cells = 30000;
+  Certify(state, *p, o);
 }
 void BM_LocalEndi(benchmark::State& state) {
   const fbv::test::EndiWithClosedFormFlow p;
   local::LocalOptions o = Options(0.0, 0.2, 0.25, 0.0, 0.0);
   o.c = state.range(0) / 1000.0;
   o.check_S = false;
-  o.max_cells = 200000;
+  o.max_cells = 20000;
   Certify(state, p, o);
 }
 
@@ -118,7 +131,9 @@ BENCHMARK(BM_LocalE1LargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSin)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSinLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSinAt)->Arg(250)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LocalSinCurve)->Arg(0)->Arg(20)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulum)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LocalPendulumAt)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulumLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalEndi)->Arg(20)->Arg(40)->Arg(86)->Unit(benchmark::kMillisecond)->Iterations(1);
 

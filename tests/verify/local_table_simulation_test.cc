@@ -47,7 +47,9 @@ void CheckClaim(const bounds::Problem& p, const bounds::local::LocalResult& r, d
     x[0] = (run % 4 == 0) ? S * (run % 8 == 0 ? 1.0 : -1.0) : S * uni(rng);
     const int mode = run % 3;
     bool reached = false;
-    for (int k = 0; k < N + 40; ++k) {
+    int after = 0;  // steps simulated after reaching Omega_{ell + Delta} (60 suffice to test "for good")
+    for (int k = 0; k < N + 60 && after < 60; ++k) {
+      if (reached) ++after;
       const double away = x[0] >= 0 ? 1.0 : -1.0;
       const double e = mode == 0 ? ebar * away : (mode == 1 ? -ebar * away : ebar * (uni(rng) > 0 ? 1 : -1));
       Vec xhat = x;

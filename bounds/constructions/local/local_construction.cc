@@ -616,7 +616,9 @@ LocalResult CertifyLocal(const Problem& p, const LocalOptions& o) {
     cr.certificate = Combine(findings);
     return finish(res);
   }
-  const double min_width = o.min_cell_width > 0 ? o.min_cell_width : 2.0 * R / 512.0;
+  // Splitting a cell below ebar / 4 hardly narrows its states (X_j + B_ebar): stop there.
+  const double min_width =
+      o.min_cell_width > 0 ? o.min_cell_width : std::max(2.0 * R / 512.0, 0.25 * o.ebar.upper());
   LocalResult last;
   for (size_t k = 0; k < o.ell_fractions.size(); ++k) {
     Setup s;

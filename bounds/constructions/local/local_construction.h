@@ -66,7 +66,7 @@ struct LocalOptions {
   std::vector<double> ell_fractions = {0.5, 0.25};
   /// (S4)/domain: D = [-R, R]^n with inf over the boundary of L >= (1 + domain_margin) c proven.
   double domain_margin = 0.5;
-  /// Smallest cell width (absolute, [x]); 0: width(D) / 2^9.
+  /// Smallest cell width (absolute, [x]); 0: max(width(D) / 2^9, ebar / 4).
   double min_cell_width = 0.0;
   /// Budget: total cell checks (deterministic).
   long max_cells = 400000;
