@@ -114,15 +114,15 @@ void BM_LocalPendulumLargestDelta(benchmark::State& state) {
 void BM_LocalPendulumAt(benchmark::State& state) {
   const auto p = Pendulum();
   local::LocalOptions o = Options(1.0, 0.4, state.range(0) / 1000.0, 0.05, 0.05);
-  o.max_cells = 30000;
+  o.max_cells = state.range(1);
   Certify(state, *p, o);
 }
 void BM_LocalEndi(benchmark::State& state) {
   const fbv::test::EndiWithClosedFormFlow p;
   local::LocalOptions o = Options(0.0, 0.2, 0.25, 0.0, 0.0);
   o.c = state.range(0) / 1000.0;
+  o.max_cells = state.range(1);
   o.check_S = false;
-  o.max_cells = 20000;
   Certify(state, p, o);
 }
 
@@ -133,8 +133,8 @@ BENCHMARK(BM_LocalSinLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1)
 BENCHMARK(BM_LocalSinAt)->Arg(250)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalSinCurve)->Arg(0)->Arg(20)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulum)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_LocalPendulumAt)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LocalPendulumAt)->Args({100, 300})->Args({20, 30000})->Args({100, 30000})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_LocalPendulumLargestDelta)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_LocalEndi)->Arg(20)->Arg(40)->Arg(86)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LocalEndi)->Args({20, 300})->Args({20, 20000})->Args({86, 20000})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

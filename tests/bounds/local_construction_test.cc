@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "bounds/constructions/local/local_construction.h"
 #include "bounds/constructions/registry.h"
@@ -116,10 +118,27 @@ TEST(LocalConstruction, DeterministicWithOneOrTwoThreads) {
   EXPECT_EQ(a.cells_checked, b.cells_checked);
 }
 
-TEST(LocalConstruction, Registered) {
+TEST(LocalConstruction, RegisteredAndRunWritesTheTable) {
   const Construction* c = FindConstruction("local");
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->id(), "local");
+  const auto p = test::MakeScalarLinear(0.0, "e1");
+  CertifyOptions o;
+  o.S = Interval(0.8);
+  o.s = Interval(0.4);
+  o.ehat = Interval(0.05);
+  o.qhat = Interval(0.0);
+  o.delta = Interval(0.2);
+  o.controller_out = ::testing::TempDir() + "/local_e1_table.json";
+  const ConstructionResult r = c->Run(*p, o, Evidence{});
+  ASSERT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
+  EXPECT_EQ(r.construction, "local");
+  EXPECT_NE(r.controller.find("certified input table"), std::string::npos);
+  ASSERT_TRUE(r.region.c.has_value() && r.region.ell.has_value());
+  EXPECT_LT(r.region.ell->upper(), r.region.c->lower());
+  std::ifstream in(o.controller_out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind("{\"format\": \"fbv-input-table\"", 0), 0u);
 }
 
 }  // namespace
