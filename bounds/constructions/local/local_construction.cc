@@ -554,7 +554,7 @@ LocalResult CertifyLocal(const Problem& p, const LocalOptions& o) {
   };
   BnbOptions bo;
   bo.max_seconds = kInf;
-  bo.max_boxes = 200000;
+  bo.max_boxes = 50000;
   bo.rel_tol = 1e-4;
   bo.abs_tol = 1e-10;
   bo.parallel = o.parallel;
@@ -607,7 +607,10 @@ LocalResult CertifyLocal(const Problem& p, const LocalOptions& o) {
   // ell_s = inf {L(x) : x in D, |x| >= s}.
   Region ann = Region::Annulus(n, o.s.upper(), std::sqrt(static_cast<double>(n)) * R * (1 + 1e-9));
   ann.box = D;
-  const BnbResult ls = Minimize(Lobj, ann, bo);
+  BnbOptions lo = bo;  // a lower bound is all (S5) needs: a coarse tolerance, a box budget
+  lo.rel_tol = 1e-3;
+  lo.max_boxes = 50000;
+  const BnbResult ls = Minimize(Lobj, ann, lo);
   res.state_boxes += ls.boxes_processed;
   const double ell_s = ls.enclosure.lower();
   res.ell_s = ell_s;
