@@ -1,5 +1,6 @@
 #include "bounds/constructions/registry.h"
 
+#include "bounds/constructions/local/local_construction.h"
 #include "bounds/constructions/paper/paper_construction.h"
 #include "bounds/constructions/sublevel/sublevel.h"
 
@@ -7,9 +8,11 @@ namespace fbv::bounds {
 
 const std::vector<const Construction*>& Constructions() {
   // One line per construction, in the order they run and are reported.
+  static const local::LocalConstruction kLocal;
   static const std::vector<const Construction*> all = {
       &PaperConstruction::Instance(),
       &SublevelConstructionInstance(),
+      &kLocal,
   };
   return all;
 }
