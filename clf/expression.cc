@@ -50,6 +50,31 @@ const FunctionInfo* FindFunction(std::string_view name) {
   return nullptr;
 }
 
+/// The function names of the language, as a list for messages ("sin, cos, ..., min, max").
+std::string FunctionList() {
+  std::string s;
+  for (const FunctionInfo& f : kFunctions) s += (s.empty() ? "" : ", ") + std::string(f.name);
+  return s;
+}
+
+/// How to write a common function that the language lacks, or "" (for unknown-function messages).
+std::string RewriteHint(std::string_view name) {
+  struct Hint {
+    const char* name;
+    const char* how;
+  };
+  static constexpr Hint kHints[] = {
+      {"sinh", "(exp(x) - exp(-x))/2"}, {"cosh", "(exp(x) + exp(-x))/2"},
+      {"pow", "x^n with an integer n"}, {"ln", "log(x)"},
+      {"hypot", "sqrt(x^2 + y^2)"},     {"sq", "x^2"},
+      {"arctan", "atan(x)"},            {"fabs", "abs(x)"},
+      {"sign", "x/abs(x) away from 0, or a smooth tanh(k*x)"},
+  };
+  for (const Hint& h : kHints)
+    if (name == h.name) return std::string("; write ") + h.how + " instead";
+  return "";
+}
+
 bool IsBinary(OpCode op) { return IsBinaryOp(op); }
 bool IsCommutative(OpCode op) {
   return op == OpCode::kAdd || op == OpCode::kMul || op == OpCode::kMin || op == OpCode::kMax;
@@ -138,6 +163,12 @@ const char* OpName(OpCode op) {
   for (const FunctionInfo& f : kFunctions)
     if (f.op == op) return f.name;
   return "?";
+}
+
+std::vector<std::string> FunctionNames() {
+  std::vector<std::string> names;
+  for (const FunctionInfo& f : kFunctions) names.emplace_back(f.name);
+  return names;
 }
 
 bool Program::CompileNative() const { return native_ != nullptr && native_->Compile(*this); }
@@ -304,6 +335,8 @@ class Parser {
     while (IsOp('*') || IsOp('/')) {
       const OpCode op = IsOp('*') ? OpCode::kMul : OpCode::kDiv;
       const std::size_t at = tok_.pos;
+      if (op == OpCode::kMul && at + 1 < text_.size() && text_[at + 1] == '*')
+        Fail(at, "'**' is not an operator: the power operator is '^' (write x^2, not x**2)");
       Next();
       const auto rhs = Unary();
       lhs = c_.AddOp(op, lhs, rhs, 0, At(at));
@@ -391,7 +424,10 @@ class Parser {
               break;
             }
           }
-          Fail(t.pos, "unknown name '" + name + "' (known names: " + known + ")");
+          if (IsOp('('))
+            Fail(t.pos, "unknown function '" + name + "' (functions: " + FunctionList() + ")" +
+                            RewriteHint(name) + "; other known names: " + known);
+          Fail(t.pos, "unknown name '" + name + "' (known names: " + known + "); functions: " + FunctionList());
         }
         if (IsOp('(')) Fail(tok_.pos, "'" + name + "' is not a function");
         return it->second;

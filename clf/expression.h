@@ -78,6 +78,9 @@ enum class OpCode : std::uint8_t {
 /// Name of an op as written in expressions ("+", "sin", ...).
 const char* OpName(OpCode op);
 
+/// The function names of the expression language, in the order of docs/problem_files.md.
+std::vector<std::string> FunctionNames();
+
 /// True for the ops with two operands (Instruction::b is unused for the others).
 constexpr bool IsBinaryOp(OpCode op) {
   return op == OpCode::kAdd || op == OpCode::kSub || op == OpCode::kMul || op == OpCode::kDiv ||

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <type_traits>
@@ -162,6 +163,7 @@ struct FileSystem {
   std::vector<std::pair<std::string, Constant>> parameters;
   std::vector<Interval> input_box;
   bounds::ProblemDefaults defaults;
+  std::optional<Interval> ehat, qhat;  // defaults.ehat, defaults.qhat (enclosures of what was written)
   Program f;  // inputs (x, u), outputs f_1..f_n
   bool control_affine = false;
   int n() const { return static_cast<int>(state.size()); }
@@ -203,10 +205,12 @@ T* Buffer(std::size_t size) {
 
 /// The bounds::Problem members about the system, shared by the three CLF kinds.
 template <typename Base>
-class FileDynamics : public Base {
+class FileDynamics : public Base, public FileDisturbanceDefaults {
  public:
   explicit FileDynamics(FileSystem sys, std::string clf_text)
       : sys_(std::move(sys)), clf_text_(std::move(clf_text)) {}
+  std::optional<Interval> default_ehat() const override { return sys_.ehat; }
+  std::optional<Interval> default_qhat() const override { return sys_.qhat; }
 
   std::string name() const override { return sys_.name; }
   std::string description() const override { return sys_.text + "\n" + clf_text_; }
@@ -331,6 +335,173 @@ class ExpressionClfProblem final : public FileDynamics<bounds::Problem> {
  private:
   Program L_;  // inputs x
 };
+
+/// clf: {expression: ..., let: {rho: sqrt(x1^2 + x2^2), ...}} where some `let` names are Euclidean
+/// norms of state coordinates (norm-type CLFs such as examples/ni.yaml). Values come from L(x) as
+/// written; gradients from H(x, rho) (the same expression with every norm let name an input) by
+/// Clarke's chain rule: the Clarke gradient of L at x lies in the convex hull of
+/// d_x H + sum_j d_rho_j H * zeta_j over zeta_j in the Clarke gradient of rho_j, which is x_J / rho_j
+/// away from 0 and the unit ball at 0; its box enclosure is (x_i / rho_j) /\ [-1, 1] per
+/// coordinate. So the gradient boxes stay finite where sqrt's own derivative is unbounded.
+class NormClfProblem final : public FileDynamics<bounds::Problem> {
+ public:
+  NormClfProblem(FileSystem sys, std::string clf_text, Program L, Program H, std::vector<std::vector<int>> norms)
+      : FileDynamics(std::move(sys), std::move(clf_text)), L_(std::move(L)), H_(std::move(H)),
+        norms_(std::move(norms)) {}
+
+  double L(const Vec& x) const override {
+    double out = 0.0;
+    L_.Eval(x.data(), &out, Work<double>());
+    return out;
+  }
+  bounds::ClfPoint EvalL(const Vec& x) const override {
+    const int n = sys_.n(), k = static_cast<int>(norms_.size());
+    bounds::ClfPoint r;
+    r.value = L(x);
+    std::vector<double> rho(static_cast<std::size_t>(k));
+    bool at_kink = false;
+    for (int j = 0; j < k; ++j) {
+      double q = 0.0;
+      for (int i : norms_[j]) q += x[i] * x[i];
+      rho[j] = std::sqrt(q);
+      at_kink = at_kink || rho[j] == 0.0;
+    }
+    // d_x H and d_rho H at (x, rho(x)).
+    Vec dx = Vec::Zero(n);
+    std::vector<double> drho(static_cast<std::size_t>(k), 0.0);
+    WithGradientSize(n + k, [&](auto size) {
+      using D = bounds::Dual<double, decltype(size)::value>;
+      D* in = Buffer<D>(static_cast<std::size_t>(n + k));
+      for (int i = 0; i < n; ++i) in[i] = D::Variable(x[i], i, n + k);
+      for (int j = 0; j < k; ++j) in[n + j] = D::Variable(rho[j], n + j, n + k);
+      D out;
+      H_.Eval(in, &out, Work<D>());
+      for (int i = 0; i < n && i < static_cast<int>(out.d.size()); ++i) dx[i] = out.d[i];
+      for (int j = 0; j < k && n + j < static_cast<int>(out.d.size()); ++j) drho[j] = out.d[n + j];
+    });
+    // Away from the kinks one gradient; at rho_j = 0 representative unit directions of the
+    // coordinates of rho_j (16 angles in a plane, +-e_i otherwise): candidates only (double).
+    std::vector<std::vector<double>> dirs;  // per representative: one weight per coordinate slot
+    const auto gradient = [&](int rep) {
+      Vec g = dx;
+      for (int j = 0; j < k; ++j) {
+        const auto& J = norms_[j];
+        for (std::size_t t = 0; t < J.size(); ++t) {
+          double z;
+          if (rho[j] > 0.0) {
+            z = x[J[t]] / rho[j];
+          } else if (J.size() == 2) {
+            const double a = rep * (M_PI / 8.0);
+            z = t == 0 ? std::cos(a) : std::sin(a);
+          } else {
+            z = (rep / 2) % static_cast<int>(J.size()) == static_cast<int>(t) ? (rep % 2 ? -1.0 : 1.0) : 0.0;
+          }
+          g[J[t]] += drho[j] * z;
+        }
+      }
+      return g;
+    };
+    if (!at_kink) {
+      r.active_gradients.push_back(gradient(0));
+      return r;
+    }
+    int reps = 16;
+    for (const auto& J : norms_) reps = std::max(reps, 2 * static_cast<int>(J.size()));
+    for (int rep = 0; rep < reps; ++rep) r.active_gradients.push_back(gradient(rep));
+    return r;
+  }
+  Interval EncloseL(const IVec& box) const override {
+    bounds::UpwardScope upward;
+    thread_local std::vector<FastInterval> in;
+    in.resize(static_cast<std::size_t>(box.size()));
+    for (int i = 0; i < box.size(); ++i) in[i] = bounds::ToFast(box[i]);
+    FastInterval out;
+    L_.Eval(in.data(), &out, Work<FastInterval>());
+    return bounds::ToInterval(out);
+  }
+  std::vector<IVec> EncloseGradients(const IVec& box) const override {
+    const int n = sys_.n(), k = static_cast<int>(norms_.size());
+    std::vector<Interval> rho(static_cast<std::size_t>(k), Interval(0.0));
+    for (int j = 0; j < k; ++j) {
+      Interval q(0.0);
+      for (int i : norms_[j]) q += bounds::Square(box[i]);
+      rho[j] = boost::numeric::sqrt(q);
+    }
+    IVec dx = IVec::Constant(n, Interval(0.0));
+    std::vector<Interval> drho(static_cast<std::size_t>(k), Interval(0.0));
+    {
+      bounds::UpwardScope upward;
+      WithGradientSize(n + k, [&](auto size) {
+        using D = bounds::Dual<FastInterval, decltype(size)::value>;
+        D* in = Buffer<D>(static_cast<std::size_t>(n + k));
+        for (int i = 0; i < n; ++i) in[i] = D::Variable(bounds::ToFast(box[i]), i, n + k);
+        for (int j = 0; j < k; ++j) in[n + j] = D::Variable(bounds::ToFast(rho[j]), n + j, n + k);
+        D out;
+        H_.Eval(in, &out, Work<D>());
+        for (int i = 0; i < n && i < static_cast<int>(out.d.size()); ++i) dx[i] = bounds::ToInterval(out.d[i]);
+        for (int j = 0; j < k && n + j < static_cast<int>(out.d.size()); ++j) drho[j] = bounds::ToInterval(out.d[n + j]);
+      });
+    }
+    const Interval unit(-1.0, 1.0);
+    IVec g = dx;
+    for (int j = 0; j < k; ++j)
+      for (int i : norms_[j]) {
+        Interval z = unit;
+        if (rho[j].lower() > 0.0) {
+          bool empty = false;
+          z = boost::numeric::intersect(box[i] / rho[j], unit);
+          empty = boost::numeric::empty(z);
+          if (empty) z = unit;
+        }
+        g[i] += drho[j] * z;
+      }
+    return {g};
+  }
+
+ private:
+  Program L_;  // inputs x
+  Program H_;  // inputs (x, rho_1, ..., rho_k)
+  std::vector<std::vector<int>> norms_;  // the state coordinates of each rho_j
+};
+
+/// The state coordinates J (ascending in the order written) when `prog`, one output over inputs
+/// that are the state, computes sqrt(sum over i in J of x_i^2) of distinct coordinates (x_i^2 or
+/// x_i*x_i); nullopt otherwise.
+std::optional<std::vector<int>> NormCoordinates(const Program& prog) {
+  if (prog.num_outputs() != 1) return std::nullopt;
+  const int first = prog.num_inputs() + static_cast<int>(prog.constants().size());
+  const auto& code = prog.code();
+  const auto instruction = [&](int slot) -> const Instruction* {
+    const int i = slot - first;
+    return i >= 0 && i < static_cast<int>(code.size()) ? &code[static_cast<std::size_t>(i)] : nullptr;
+  };
+  const Instruction* root = instruction(prog.outputs()[0]);
+  if (root == nullptr || root->op != OpCode::kSqrt) return std::nullopt;
+  std::vector<int> J;
+  bool ok = true;
+  const auto collect = [&](auto&& self, int slot, int depth) -> void {
+    const Instruction* ins = instruction(slot);
+    if (ins == nullptr || depth > 64) {
+      ok = false;
+      return;
+    }
+    if (ins->op == OpCode::kAdd) {
+      self(self, ins->a, depth + 1);
+      self(self, ins->b, depth + 1);
+    } else if ((ins->op == OpCode::kPow && ins->power == 2) || (ins->op == OpCode::kMul && ins->a == ins->b)) {
+      if (ins->a < 0 || ins->a >= prog.num_inputs()) ok = false;
+      else J.push_back(ins->a);
+    } else {
+      ok = false;
+    }
+  };
+  collect(collect, root->a, 0);
+  if (!ok || J.empty()) return std::nullopt;
+  std::vector<int> sorted = J;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return std::nullopt;
+  return J;
+}
 
 /// Per-thread memo for Program::EvalLate: the slots of the last evaluation of one problem's
 /// program and its early inputs (x), so that G(x; lambda) for a new lambda at the same x only
@@ -519,6 +690,41 @@ std::string FormatConstant(const Constant& c) {
   return s.str();
 }
 
+/// The inward enclosure of a real interval [lo, hi] with constant ends: [up(lo), down(hi)].
+struct InwardBox {
+  Interval box{0.0};
+  bool valid = false;
+};
+InwardBox InwardInputInterval(const Constant& lo, const Constant& hi) {
+  InwardBox r;
+  const double a = lo.enclosure.upper(), b = hi.enclosure.lower();
+  if (!(a <= b)) return r;
+  r.box = Interval(a, b);
+  r.valid = true;
+  return r;
+}
+
+/// Interval Cholesky factorisation of a symmetric interval matrix A = P P^T: nullopt when every
+/// pivot's enclosure is > 0, which proves every symmetric matrix in A positive definite (the
+/// factorisation of each one runs inside these enclosures, and a positive pivot at every step is
+/// Sylvester's criterion); else the row whose pivot may be <= 0.
+std::optional<int> IntervalCholeskyFails(const std::vector<std::vector<Interval>>& A) {
+  const int n = static_cast<int>(A.size());
+  std::vector<std::vector<Interval>> G(static_cast<std::size_t>(n), std::vector<Interval>(static_cast<std::size_t>(n), Interval(0.0)));
+  for (int j = 0; j < n; ++j) {
+    Interval d = A[j][j];
+    for (int k = 0; k < j; ++k) d -= bounds::Square(G[j][k]);
+    if (!(bounds::IsFinite(d) && d.lower() > 0.0)) return j;
+    G[j][j] = boost::numeric::sqrt(d);
+    for (int i = j + 1; i < n; ++i) {
+      Interval v = A[i][j];
+      for (int k = 0; k < j; ++k) v -= G[i][k] * G[j][k];
+      G[i][j] = v / G[j][j];
+    }
+  }
+  return std::nullopt;
+}
+
 /// Declares the state (and optionally input / lambda) names and the parameters in a compiler.
 void DeclareNames(ExpressionCompiler& c, const Reader& r, const YAML::Node& state,
                   const YAML::Node* input, const FileSystem& sys, const YAML::Node& params) {
@@ -643,13 +849,15 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
         r.Fail(item, "the input set must be a box: each entry of input_box must be [lower, upper]");
       const Constant lo = r.ConstantOf(bc, item[0], "an input bound");
       const Constant hi = r.ConstantOf(bc, item[1], "an input bound");
-      for (const Constant* c : {&lo, &hi})
-        if (c->enclosure.lower() != c->enclosure.upper())
-          r.Fail(item, "input bound " + FormatConstant(*c) +
-                           " is not exactly representable in binary; scale the input so that U has dyadic ends");
       if (!(lo.nearest <= hi.nearest))
         r.Fail(item, "empty input interval [" + FormatConstant(lo) + ", " + FormatConstant(hi) + "]");
-      sys.input_box.emplace_back(lo.nearest, hi.nearest);
+      // Ends that are not doubles (0.1, pi) are enclosed inward: the box used is inside the
+      // real U, so no input outside U is ever assumed available.
+      const InwardBox inner = InwardInputInterval(lo, hi);
+      if (!inner.valid)
+        r.Fail(item, "input interval [" + FormatConstant(lo) + ", " + FormatConstant(hi) +
+                         "] is narrower than the spacing of doubles; give it distinct ends");
+      sys.input_box.push_back(inner.box);
     }
   }
 
@@ -678,7 +886,7 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
   // Defaults.
   if (const YAML::Node d = root["defaults"]) {
     r.Map(d, "defaults");
-    r.Keys(d, {"S", "s", "delta", "r", "alpha"}, "defaults");
+    r.Keys(d, {"S", "s", "delta", "r", "alpha", "ehat", "qhat"}, "defaults");
     ExpressionCompiler dc;
     for (const auto& [pname, value] : sys.parameters) dc.DefineConstant(pname, value, {});
     const std::pair<const char*, double*> fields[] = {{"S", &sys.defaults.S}, {"s", &sys.defaults.s},
@@ -692,6 +900,19 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     }
     if (!(sys.defaults.s < sys.defaults.S))
       r.Fail(d, "defaults: the target radius s must be smaller than the starting radius S");
+    // The a-priori disturbance bounds (docs/theory.md 2.4): shat = s - ehat - qhat must stay > 0.
+    for (const auto& [key, dst] : {std::pair<const char*, std::optional<Interval>*>{"ehat", &sys.ehat},
+                                   std::pair<const char*, std::optional<Interval>*>{"qhat", &sys.qhat}}) {
+      if (!d[key]) continue;
+      const Constant c = r.ConstantOf(dc, d[key], std::string("defaults.") + key);
+      if (!(c.enclosure.lower() > 0.0)) r.Fail(d[key], std::string("defaults.") + key + " must be positive");
+      *dst = c.enclosure;
+    }
+    const Interval e = sys.ehat ? *sys.ehat : Interval(sys.defaults.s) / Interval(8.0);
+    const Interval q = sys.qhat ? *sys.qhat : Interval(sys.defaults.s) / Interval(8.0);
+    if ((sys.ehat || sys.qhat) && !((Interval(sys.defaults.s) - e - q).lower() > 0.0))
+      r.Fail(d, "defaults: ehat + qhat must be smaller than the target radius s (shat = s - ehat - qhat > 0, "
+                "docs/theory.md 2.4)");
   }
 
   // Human-readable summary.
@@ -712,9 +933,60 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
   // CLF.
   const YAML::Node clf = require("clf");
   r.Map(clf, "clf");
-  r.Keys(clf, {"expression", "min_over", "let", "piecewise_affine"}, "clf");
+  r.Keys(clf, {"expression", "min_over", "let", "piecewise_affine", "quadratic"}, "clf");
   std::unique_ptr<bounds::Problem> problem;
-  if (const YAML::Node pwa = clf["piecewise_affine"]) {
+  if (const YAML::Node quad = clf["quadratic"]) {
+    if (clf["expression"] || clf["min_over"] || clf["let"] || clf["piecewise_affine"])
+      r.Fail(quad, "clf: quadratic cannot be combined with expression, min_over, let or piecewise_affine");
+    const int n = sys.n();
+    if (!quad.IsSequence() || static_cast<int>(quad.size()) != n)
+      r.Fail(quad, "clf.quadratic must be the n x n matrix P of L(x) = x^T P x as a list of " +
+                       std::to_string(n) + " rows, e.g. [[2, 1], [1, 2]]");
+    ExpressionCompiler pc;
+    for (const auto& [pname, value] : sys.parameters) pc.DefineConstant(pname, value, {});
+    std::vector<std::vector<Constant>> P(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const YAML::Node row = quad[static_cast<std::size_t>(i)];
+      if (!row.IsSequence() || static_cast<int>(row.size()) != n)
+        r.Fail(row, "row " + std::to_string(i + 1) + " of clf.quadratic must have " + std::to_string(n) +
+                        " entries (one per state)");
+      for (int j = 0; j < n; ++j)
+        P[i].push_back(r.ConstantOf(pc, row[static_cast<std::size_t>(j)], "an entry of clf.quadratic"));
+    }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < i; ++j)
+        if (!(P[i][j].enclosure.lower() == P[j][i].enclosure.lower() &&
+              P[i][j].enclosure.upper() == P[j][i].enclosure.upper() && P[i][j].nearest == P[j][i].nearest))
+          r.Fail(quad[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)],
+                 "clf.quadratic is not symmetric: P(" + std::to_string(i + 1) + "," + std::to_string(j + 1) +
+                     ") = " + FormatConstant(P[i][j]) + " but P(" + std::to_string(j + 1) + "," +
+                     std::to_string(i + 1) + ") = " + FormatConstant(P[j][i]));
+    std::vector<std::vector<Interval>> Pi(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) Pi[i].push_back(P[i][j].enclosure);
+    if (const std::optional<int> bad = IntervalCholeskyFails(Pi))
+      r.Fail(quad, "clf.quadratic is not positive definite: the interval Cholesky factorisation of P finds no "
+                   "positive pivot at row " + std::to_string(*bad + 1) +
+                   " (L(x) = x^T P x needs every eigenvalue of P > 0)");
+    ExpressionCompiler lc;
+    DeclareNames(lc, r, state, nullptr, sys, params);
+    std::string text, shown;
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) {
+        const std::string cname = "_quadratic_P" + std::to_string(i) + "_" + std::to_string(j);
+        lc.DefineConstant(cname, P[i][j], r.At(quad));
+        const std::string xi = sys.state[i], xj = sys.state[j];
+        text += (text.empty() ? "" : " + ") + (i == j ? cname + "*" + xi + "^2" : "2*" + cname + "*" + xi + "*" + xj);
+        shown += (shown.empty() ? "" : " + ") + (i == j ? FormatConstant(P[i][j]) + "*" + xi + "^2"
+                                                       : "2*" + FormatConstant(P[i][j]) + "*" + xi + "*" + xj);
+      }
+    const ExpressionCompiler::NodeId L_node = lc.Parse(text, r.At(quad));
+    const Program prog = lc.Compile({L_node});
+    r.CheckDeadline("compiling the CLF");
+    problem = std::make_unique<ExpressionClfProblem>(std::move(sys), "L(x) = x^T P x = " + shown +
+                                                                        " (P positive definite by an interval Cholesky)",
+                                                     prog);
+  } else if (const YAML::Node pwa = clf["piecewise_affine"]) {
     if (clf["expression"] || clf["min_over"] || clf["let"])
       r.Fail(pwa, "clf: piecewise_affine cannot be combined with expression, min_over or let");
     const std::string mesh_name = r.Scalar(pwa, "clf.piecewise_affine").Scalar();
@@ -810,7 +1082,44 @@ std::unique_ptr<bounds::Problem> Load(const YAML::Node& root, const std::string&
     } else {
       clf_text += text;
       if (!lets.empty()) clf_text += " with " + Join(lets, ", ");
-      problem = std::make_unique<ExpressionClfProblem>(std::move(sys), clf_text, prog);
+      // Norm-type let names (rho = sqrt(x1^2 + x2^2)): Clarke gradients through NormClfProblem.
+      std::vector<std::vector<int>> norms;
+      std::vector<bool> is_norm;
+      if (const YAML::Node let = clf["let"]) {
+        for (const auto& kv : let) {
+          ExpressionCompiler nc;
+          for (std::size_t i = 0; i < state.size(); ++i) nc.DeclareInput(sys.state[i], r.At(state[i]));
+          for (const auto& [pname, value] : sys.parameters) nc.DefineConstant(pname, value, {});
+          std::optional<std::vector<int>> J;
+          try {
+            J = NormCoordinates(nc.Compile({nc.Parse(kv.second.Scalar(), r.TextAt(kv.second))}));
+          } catch (const bounds::InputError&) {
+            J.reset();  // uses other let names: not a norm of state coordinates
+          }
+          is_norm.push_back(J.has_value());
+          if (J) norms.push_back(*J);
+        }
+      }
+      if (!norms.empty()) {
+        ExpressionCompiler hc;
+        DeclareNames(hc, r, state, nullptr, sys, params);
+        std::size_t k = 0;
+        for (const auto& kv : clf["let"]) {
+          const std::string lname = kv.first.Scalar();
+          if (is_norm[k++]) {
+            hc.DeclareInput(lname, r.At(kv.first));
+          } else {
+            hc.DefineAlias(lname, hc.Parse(kv.second.Scalar(), r.TextAt(kv.second)), r.At(kv.first));
+          }
+        }
+        const Program H = hc.Compile({hc.Parse(text, r.TextAt(expr))});
+        r.CheckDeadline("compiling the CLF's gradient form");
+        clf_text += " (norm-type: Clarke gradients of " + std::to_string(norms.size()) + " Euclidean norm" +
+                    (norms.size() == 1 ? "" : "s") + ")";
+        problem = std::make_unique<NormClfProblem>(std::move(sys), clf_text, prog, H, std::move(norms));
+      } else {
+        problem = std::make_unique<ExpressionClfProblem>(std::move(sys), clf_text, prog);
+      }
     }
   }
   CheckPositiveDefinite(*problem, r, clf);

@@ -28,6 +28,7 @@ struct EvalOptions {
   std::string box;
   std::string json;
   bool quiet = false;
+  int threads = 1;  ///< --threads (eval is one evaluation: accepted for uniformity, one thread)
   CLI::App* sub = nullptr;
 };
 
@@ -179,6 +180,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   sub->add_flag("-q,--quiet", opts->quiet,
                 "no summary on stdout (the exit code says whether L is finite); eval is quick and "
                 "shows no progress");
+  AddThreadsOption(sub, &opts->threads, "accepted as on every command; eval evaluates on one thread");
   d.OnSubcommand(sub, [opts] { return RunEval(*opts); });
 });
 

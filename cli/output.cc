@@ -154,4 +154,28 @@ CLI::Validator UnsignedInteger() {
       ">= 0");
 }
 
+CLI::Option* AddThreadsOption(CLI::App* sub, int* threads, const std::string& meaning) {
+  return sub->add_option("--threads", *threads, "worker threads N >= 1 (" + meaning + ")")
+      ->check(IntegerBetween(1, kMaxThreads));
+}
+
+CLI::Option* AddRadiusOption(CLI::App* sub, const std::string& name, std::string* text, const std::string& help) {
+  return sub->add_option(name, *text, help)->check(PositiveNumber());
+}
+
+double NearestOf(const std::string& text) {
+  if (text.empty()) return 0.0;
+  return std::strtod(text.c_str(), nullptr);
+}
+
+std::string HelpHint(const CLI::App& app, int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i] == nullptr ? "" : argv[i];
+    if (a.empty() || a[0] == '-') continue;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (sub->get_name() == a) return "Try 'bounds-check " + a + " --help'.";
+  }
+  return "Try 'bounds-check --help'.";
+}
+
 }  // namespace fbv::cli

@@ -51,4 +51,22 @@ CLI::Validator IntegerBetween(long long lower, long long upper);
 /// A decimal integer in [0, 2^64 - 1] (seeds: "-1" is refused, not wrapped around).
 CLI::Validator UnsignedInteger();
 
+/// The one spelling of the thread option on every command: `--threads N`, N in [1, kMaxThreads],
+/// stored in `*threads` (left unchanged when absent, so the caller's value is the default).
+/// `meaning` completes the help text, e.g. "default: all cores" or "accepted for uniformity;
+/// this command runs on one thread".
+CLI::Option* AddThreadsOption(CLI::App* sub, int* threads, const std::string& meaning);
+
+/// The radius options `--S` and `--s`, typed the same way on every command: a positive finite
+/// decimal, kept as typed in `*text` (the command encloses it or takes its nearest double).
+CLI::Option* AddRadiusOption(CLI::App* sub, const std::string& name, std::string* text, const std::string& help);
+
+/// The nearest double of a decimal that a validator of this file accepted (0 for "").
+double NearestOf(const std::string& text);
+
+/// "Try 'bounds-check SUB --help'." for the subcommand of `app` that the command line names
+/// (its first argument that is a subcommand's name), else "Try 'bounds-check --help'.": what a
+/// parse error or usage error should point to.
+std::string HelpHint(const CLI::App& app, int argc, const char* const* argv);
+
 }  // namespace fbv::cli

@@ -17,6 +17,7 @@ struct ReportOptions {
   std::string result_path;
   std::string output_path;  // default: the result path with extension .html
   bool quiet = false;
+  int threads = 1;  ///< --threads (rendering is one thread: accepted for uniformity)
 };
 
 std::string DefaultOutput(const std::string& result_path) {
@@ -47,6 +48,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("-o,--output", options->output_path,
                   "HTML file to write; the .md summary goes beside it (default: RESULT with .html)");
   sub->add_flag("-q,--quiet", options->quiet, "Do not print the names of the written files");
+  AddThreadsOption(sub, &options->threads, "accepted as on every command; rendering uses one thread");
   dispatch.OnSubcommand(sub, [options] { return RunReport(*options); });
 });
 

@@ -158,8 +158,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_flag("--fit", o->fit, "also rank every candidate setup by its distance to the paper");
   sub->add_option("--runs", o->repro.runs, "initial states per cell (default 20)")->check(IntegerBetween(1, kMaxIntOption));
   sub->add_option("--seed", o->repro.seed, "seed of initial states and noise (default 1)")->check(UnsignedInteger());
-  sub->add_option("--threads", o->repro.threads, "worker threads (default: all cores)")
-      ->check(IntegerBetween(1, kMaxThreads));
+  AddThreadsOption(sub, &o->repro.threads, "default: all cores");
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no tables, no progress");

@@ -16,6 +16,7 @@
 #include "bounds/progress.h"
 #include "cli/command.h"
 #include "cli/output.h"
+#include "clf/problem_file.h"
 #include "clf/registry.h"
 #include "reports/report.h"
 #include "reports/verify_json.h"
@@ -38,6 +39,7 @@ struct VerifyCliOptions {
   double budget_seconds = 10;
   std::string json_path, report_path;
   bool quiet = false;
+  int threads = 0;  ///< --threads: 1 runs the certified constants on one core; 0 (default) or more, all cores
 };
 
 /// "verify obc on endi: NOTHING CHECKED: ..." / "NO VIOLATION in the 6 checked provable rows ..." /
@@ -98,6 +100,11 @@ int RunVerify(const VerifyCliOptions& o) {
   cr.seed = o.seed;
   cr.budget_seconds = o.budget_seconds;
   cr.progress = &progress;
+  cr.parallel = o.threads != 1;
+  if (const auto* fd = bounds::FindCapability<clf::FileDisturbanceDefaults>(*problem)) {
+    cr.ehat = fd->default_ehat();
+    cr.qhat = fd->default_qhat();
+  }
   const verify::ChosenConstants chosen = verify::ChooseLemmaConstants(*problem, cr);
   progress.Finish();  // (the destructor clears the line when ChooseLemmaConstants throws)
   if (!o.quiet)
@@ -173,6 +180,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& dispatch) {
   sub->add_option("--json", o->json_path, "write the result JSON to FILE ('-' for stdout)");
   sub->add_option("--report", o->report_path, "write an HTML report (and .md) to FILE");
   sub->add_flag("-q,--quiet", o->quiet, "no table and no progress; only the summary line");
+  AddThreadsOption(sub, &o->threads, "1: the certified constants on one core; default: all cores");
   dispatch.OnSubcommand(sub, [o] { return RunVerify(*o); });
 });
 

@@ -22,6 +22,9 @@ ChosenConstants ChooseLemmaConstants(const bounds::Problem& problem, const Const
   main_job.margin = q.margin;
   main_job.budget_seconds = q.budget_seconds;
   main_job.progress = q.progress;
+  main_job.parallel = q.parallel;
+  main_job.ehat = q.ehat;
+  main_job.qhat = q.qhat;
   bounds::QuantityOptions qo;
   try {
     qo = bounds::MainJobQuantityOptions(problem, main_job);

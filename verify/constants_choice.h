@@ -34,6 +34,9 @@ struct ConstantsRequest {
   std::uint64_t seed = 1;             ///< seed of the sampled estimates
   double budget_seconds = 10.0;       ///< budget of the certified quantities
   bounds::Progress* progress = nullptr;  ///< not owned; may cancel (bounds::Cancelled)
+  bool parallel = true;               ///< certified quantities on all cores (false: one core)
+  /// A-priori bounds of the main job (default s/8), e.g. a problem file's defaults.ehat/qhat.
+  std::optional<bounds::Interval> ehat, qhat;
 };
 
 /// The constants chosen, and what happened on the way.
