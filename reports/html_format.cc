@@ -92,7 +92,10 @@ std::string Special(double x) {
 }
 }  // namespace
 
+bool IsNoLimit(double x) { return x >= std::numeric_limits<double>::max(); }
+
 std::string FormatApprox(double x, int digits) {
+  if (IsNoLimit(x) && std::isfinite(x)) return kNoLimit;  // DBL_MAX: a "no limit" sentinel
   if (!std::isfinite(x)) return Special(x);
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", std::clamp(digits, 1, 17), x);
@@ -106,6 +109,9 @@ std::string FormatLossless(double x) {
 }
 
 std::string FormatRounded(double x, Rounding rounding) {
+  // An admissible upper limit (or a value) at DBL_MAX or +inf restricts nothing.
+  if (IsNoLimit(x) && rounding != Rounding::kUp) return kNoLimit;
+  if (IsNoLimit(x)) return "inf";
   if (!std::isfinite(x)) return Special(x);
   switch (rounding) {
     case Rounding::kDown: return bounds::FormatDown(x, kShownDigits);
@@ -116,8 +122,63 @@ std::string FormatRounded(double x, Rounding rounding) {
 }
 
 std::string FormatEnclosure(std::optional<double> lo, std::optional<double> hi) {
-  return "[" + (lo ? FormatRounded(*lo, Rounding::kDown) : std::string("?")) + ", " +
-         (hi ? FormatRounded(*hi, Rounding::kUp) : std::string("?")) + "]";
+  const double kMax = std::numeric_limits<double>::max();
+  const auto low = [&](double v) { return v <= -kMax ? std::string("-inf") : IsNoLimit(v) ? std::string("inf")
+                                                                         : FormatRounded(v, Rounding::kDown); };
+  const auto high = [&](double v) { return IsNoLimit(v) ? std::string("inf") : v <= -kMax ? std::string("-inf")
+                                                                          : FormatRounded(v, Rounding::kUp); };
+  return "[" + (lo ? low(*lo) : std::string("?")) + ", " + (hi ? high(*hi) : std::string("?")) + "]";
+}
+
+std::string PadSignificant(const std::string& number, int digits) {
+  // sign, mantissa, exponent part
+  std::size_t i = 0;
+  std::string sign;
+  if (i < number.size() && (number[i] == '-' || number[i] == '+')) sign = number[i++];
+  const std::size_t e = number.find_first_of("eE", i);
+  std::string mantissa = number.substr(i, e == std::string::npos ? std::string::npos : e - i);
+  const std::string exponent = e == std::string::npos ? "" : number.substr(e);
+  if (mantissa.empty() || mantissa.find_first_not_of("0123456789.") != std::string::npos) return number;
+  int significant = 0;
+  bool started = false;
+  for (char c : mantissa) {
+    if (c == '.') continue;
+    if (c != '0') started = true;
+    if (started) ++significant;
+  }
+  if (!started) significant = 1;  // zero: "0" counts as one digit
+  if (significant >= digits) return number;
+  if (mantissa.find('.') == std::string::npos) mantissa += '.';
+  mantissa.append(static_cast<std::size_t>(digits - significant), '0');
+  return sign + mantissa + exponent;
+}
+
+std::string FormatSignificant(double x, int digits, Rounding rounding) {
+  digits = std::clamp(digits, 1, 17);
+  if (IsNoLimit(x)) return rounding == Rounding::kUp ? "inf" : kNoLimit;
+  if (!std::isfinite(x)) return Special(x);
+  std::string s;
+  switch (rounding) {
+    case Rounding::kDown: s = bounds::FormatDown(x, digits); break;
+    case Rounding::kUp: s = bounds::FormatUp(x, digits); break;
+    case Rounding::kNearest: s = FormatApprox(x, digits); break;
+  }
+  return PadSignificant(s, digits);
+}
+
+std::string FormatTyped(double lo, double hi) {
+  if (lo == hi) return FormatLossless(lo);
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi) || std::nextafter(std::nextafter(lo, hi), hi) < hi)
+    return FormatEnclosure(lo, hi);
+  // The shortest decimal whose real value lies in [lo, hi]: what was typed.
+  const double mid = lo + (hi - lo) / 2;
+  for (int d = 1; d <= 17; ++d) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*g", d, mid);
+    const auto e = bounds::ParseEnclosure(buffer);
+    if (e && lo <= e->lower() && e->upper() <= hi) return buffer;
+  }
+  return FormatEnclosure(lo, hi);
 }
 
 bool IsEnclosure(const json& value) {

@@ -54,7 +54,15 @@ bool IsEnclosure(const nlohmann::json& value);
 /// The ends of an interval object (nullopt for a null or non-numeric end).
 std::pair<std::optional<double>, std::optional<double>> EnclosureEnds(const nlohmann::json& value);
 
-/// A number rounded to nearest with `digits` significant digits (not a bound).
+/// What a number at DBL_MAX or +inf that limits nothing prints as (admissible upper limits,
+/// budgets): never "1.79769e+308".
+inline constexpr const char* kNoLimit = "no limit";
+
+/// True for DBL_MAX and +inf: the values that stand for "no limit".
+bool IsNoLimit(double x);
+
+/// A number rounded to nearest with `digits` significant digits (not a bound). DBL_MAX (the
+/// sentinel of an absent limit) prints as kNoLimit.
 std::string FormatApprox(double x, int digits = kShownDigits);
 
 /// The shortest decimal that reads back to x exactly (for tooltips and lossless tables).
@@ -73,10 +81,26 @@ enum class Rounding {
 };
 
 /// x printed with kShownDigits in the given direction ("inf", "-inf", "nan" for specials).
+/// DBL_MAX and +inf print as kNoLimit unless rounded up (an upper bound: "inf").
 std::string FormatRounded(double x, Rounding rounding);
 
-/// "[lo, hi]" with lo rounded down and hi rounded up; a missing (non-finite) end prints as "?".
+/// "[lo, hi]" with lo rounded down and hi rounded up; a missing (non-finite) end prints as "?",
+/// an end at +-DBL_MAX or +-inf as "inf" / "-inf".
 std::string FormatEnclosure(std::optional<double> lo, std::optional<double> hi);
+
+/// Exactly `digits` significant digits in the given direction, trailing zeros kept, so that a
+/// column of a table reads evenly ("0.2500", "0.008100", "1.400e+09"); kNoLimit as FormatRounded.
+std::string FormatSignificant(double x, int digits, Rounding rounding);
+
+/// `number` (a decimal as printed by the functions here) padded with zeros to `digits`
+/// significant digits; returned unchanged when it has as many or more, or is not a decimal.
+std::string PadSignificant(const std::string& number, int digits);
+
+/// An input as the user typed it: for the tight enclosure [lo, hi] of a decimal (at most two
+/// doubles apart) the shortest decimal inside it ("0.8", not [0.799999, 0.800001]); the double
+/// itself when lo == hi; FormatEnclosure otherwise. For inputs only: a computed enclosure one
+/// ulp wide is not the number that a short decimal inside it names.
+std::string FormatTyped(double lo, double hi);
 
 /// "a, b, c" of the numbers in a JSON array (FormatApprox; non-numbers via FormatScalar).
 std::string FormatVector(const nlohmann::json& array);

@@ -18,10 +18,21 @@ namespace {
 std::string Md(const std::string& text) { return EscapeMarkdown(text); }
 
 std::string MdScalar(const json& v) {
+  if (v.is_number_float() && IsNoLimit(v.get<double>())) return kNoLimit;
   if (v.is_number_float()) return Md(FormatLossless(v.get<double>()));
   if (IsEnclosure(v)) return Md(FormatScalar(v));
   if (v.is_primitive() || v.is_array()) return Md(FormatScalar(v));
   return "`" + v.dump() + "`";
+}
+
+/// An input of the run (S, s, the parameters) as the user typed it: the tight enclosure of a
+/// decimal as that decimal (FormatTyped), everything else as MdScalar.
+std::string MdInput(const json& v) {
+  if (IsEnclosure(v)) {
+    const auto [lo, hi] = EnclosureEnds(v);
+    if (lo && hi) return Md(FormatTyped(*lo, *hi));
+  }
+  return MdScalar(v);
 }
 
 std::string Row(const std::vector<std::string>& cells) {
@@ -127,7 +138,7 @@ std::string RenderMarkdown(const json& result) {
     }
     if (problem->contains("U")) out += "- U = " + Md(FormatBox((*problem)["U"])) + "\n";
     for (const char* k : {"S", "s"}) {
-      if (problem->contains(k)) out += "- " + std::string(k) + " = " + MdScalar((*problem)[k]) + "\n";
+      if (problem->contains(k)) out += "- " + std::string(k) + " = " + MdInput((*problem)[k]) + "\n";
     }
     if (!method.empty()) out += "- method: " + Md(method) + "\n";
     if (auto d = FindString(*problem, "description")) {
@@ -146,7 +157,12 @@ std::string RenderMarkdown(const json& result) {
     out += "### Parameters\n\n" + Header({"parameter", "symbol", "value"});
     for (auto it = params->begin(); it != params->end(); ++it) {
       if (it.key() == "method") continue;
-      out += Row({Md(it.key()), Md(TextSymbol(it.key())), MdScalar(it.value())});
+      // Inputs as typed; computed ones (ebar, qbar, a searched delta) as their enclosures.
+      const std::string k = it.key();
+      const bool typed_delta = k == "delta" && params->contains("delta_source") &&
+                               ((*params)["delta_source"] == "user" || (*params)["delta_source"] == "problem default");
+      const bool input = k == "S" || k == "s" || k == "ehat" || k == "qhat" || k == "r" || k == "alpha" || typed_delta;
+      out += Row({Md(k), Md(TextSymbol(k)), input ? MdInput(it.value()) : MdScalar(it.value())});
     }
     out += "\n";
   }

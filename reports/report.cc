@@ -41,7 +41,10 @@ nav.toc a { margin-right: 0.9em; }
 .banner.bad { background: #fde7e7; border-color: #c62828; color: #8e0000; }
 .banner.warn { background: #fff5dd; border-color: #e0a000; color: #6d4c00; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.92em; }
-th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; vertical-align: top; overflow-wrap: anywhere; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; vertical-align: top; overflow-wrap: break-word; word-break: normal; hyphens: manual; }
+thead th { white-space: nowrap; }
+.verdict, .verdict-word, td.verdict { white-space: nowrap; }
+.table-scroll { overflow-x: auto; }
 thead th { background: #f0f0f0; }
 table.kv th { background: #f7f7f7; font-weight: normal; color: #444; white-space: nowrap; }
 table.kv table.kv { margin: 0; }

@@ -38,4 +38,9 @@ struct RadiiSpec {
 /// The <svg> element; radii that are not finite and positive are listed as "not drawn".
 std::string RenderSvgRadii(const RadiiSpec& spec);
 
+/// The radii as what they are: 1-D markers on one radius axis |x| (log10 when max/min > 20, else
+/// linear, from 0), the annulus as a shaded segment, labels staggered in rows so that close radii
+/// do not hide each other. Same spec and "not drawn" rule as RenderSvgRadii.
+std::string RenderSvgRadiusAxis(const RadiiSpec& spec);
+
 }  // namespace fbv::reports

@@ -252,7 +252,11 @@ TEST(ProblemFileErrorTest, InputSetMustBeABox) {
   ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[-1]"), 4, 13, "must be a box");
   ExpectInputError(Edit(kPendulum, "input_box: [[-1, 1]]\n", ""), 1, 1, "missing key 'input_box'");
   ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[1, -1]]"), 4, 13, "empty input interval");
-  ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-0.1, 1]]"), 4, 13, "not exactly representable");
+  // Issue 13: an end that is not a double is no longer an error; it is enclosed inward (U is never
+  // enlarged; tests/clf/problem_format_test.cc checks the ends against the real numbers).
+  const auto inward = LoadProblemText(Edit(kPendulum, "[[-1, 1]]", "[[-0.1, 1]]"), "ok.yaml");
+  EXPECT_GT(inward->input_box()[0].lower(), -0.1);
+  EXPECT_EQ(inward->input_box()[0].upper(), 1.0);
   ExpectInputError(Edit(kPendulum, "[[-1, 1]]", "[[-1, u]]"), 4, 18, "unknown name 'u'");
 }
 
