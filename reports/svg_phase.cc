@@ -112,6 +112,30 @@ PhasePlaneData SamplePhasePlane(const bounds::Problem& problem, const PhaseSlice
   return d;
 }
 
+PhaseSliceRequest PhaseRequestFor(const bounds::CertifyResult& r) {
+  PhaseSliceRequest q;
+  const int n = r.n;
+  q.i = 0;
+  q.j = n >= 2 ? 1 : 0;
+  q.fixed.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
+  if (r.counterexample && r.counterexample->x.size() == n)
+    for (int k = 2; k < n; ++k) q.fixed[k] = r.counterexample->x[k];
+  if (std::isfinite(r.quantities.Lhat.enclosure.upper())) q.Lhat = r.quantities.Lhat.enclosure.upper();
+  q.balls = {{"B_s", r.s.lower(), "#2e7d32"}, {"B_S", r.S.upper(), "#1f5fa8"}};
+  if (std::isfinite(r.quantities.Rc) && r.quantities.Rc > 0) q.balls.push_back({"B_Rc", r.quantities.Rc, "#555555", true});
+  double h = 0.0;
+  for (const PhaseBall& b : q.balls)
+    if (std::isfinite(b.radius)) h = std::max(h, 1.15 * b.radius);
+  if (r.counterexample && r.counterexample->x.size() == n) {
+    const bounds::Vec& x = r.counterexample->x;
+    std::vector<double> p(x.data(), x.data() + n);
+    q.boxes = {{"counterexample (|x| = " + FormatApprox(r.counterexample->norm, 4) + ")", p, p}};
+    if (n >= 2) h = std::max(h, 1.15 * std::max(std::abs(x[0]), std::abs(x[1])));
+  }
+  q.half_width = h;
+  return q;
+}
+
 json PhasePlaneToJson(const PhasePlaneData& d) {
   json j;
   j["coordinates"] = {d.i, d.j};
@@ -191,8 +215,8 @@ std::optional<PhasePlaneData> PhasePlaneFromJson(const json& v) {
 }
 
 std::string RenderSvgPhase(const PhasePlaneData& d) {
-  const double W = 560, left = 56, top = 34, plot = 420;
-  const double legend_rows = 3 + static_cast<double>(d.balls.size() + d.boxes.size() + (d.trajectories.empty() ? 0 : 1));
+  const double W = 660, left = 56, top = 34, plot = 420;
+  const double legend_rows = 4 + static_cast<double>(d.balls.size() + d.boxes.size() + (d.trajectories.empty() ? 0 : 1));
   const double H = top + plot + 44 + 18 * legend_rows;
   const auto sx = [&](double x) { return left + (x - d.x_min) / (d.x_max - d.x_min) * plot; };
   const auto sy = [&](double y) { return top + plot - (y - d.y_min) / (d.y_max - d.y_min) * plot; };
@@ -208,7 +232,7 @@ std::string RenderSvgPhase(const PhasePlaneData& d) {
   out += "<defs><clipPath id=\"" + id + "-clip\"><rect x=\"" + Num(left) + "\" y=\"" + Num(top) + "\" width=\"" +
          Num(plot) + "\" height=\"" + Num(plot) + "\"/></clipPath>"
          "<pattern id=\"" + id + "-hatch\" width=\"8\" height=\"8\" patternUnits=\"userSpaceOnUse\" "
-         "patternTransform=\"rotate(45)\"><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"8\" stroke=\"#1f5fa8\" "
+         "patternTransform=\"rotate(45)\"><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"8\" stroke=\"#ef6c00\" "
          "stroke-width=\"1.2\" stroke-opacity=\"0.55\"/></pattern></defs>\n";
   out += "<rect x=\"0\" y=\"0\" width=\"" + Num(W) + "\" height=\"" + Num(H) + "\" fill=\"#ffffff\"/>\n";
   out += "<text x=\"" + Num(W / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" font-weight=\"bold\">" +
@@ -246,8 +270,10 @@ std::string RenderSvgPhase(const PhasePlaneData& d) {
       }
     return s;
   };
+  out += "<g shape-rendering=\"crispEdges\">\n";
   out += runs(cell_class, 1, "class=\"w-positive\" fill=\"#e3f3e3\" stroke=\"none\"");
   out += runs(cell_class, -1, "class=\"w-nonpositive\" fill=\"#f9d9d9\" stroke=\"none\"");
+  out += "</g>\n";
   // {L <= Lhat}: cells whose four corners have L <= Lhat, hatched.
   if (d.Lhat) {
     const double lh = *d.Lhat;
@@ -285,7 +311,7 @@ std::string RenderSvgPhase(const PhasePlaneData& d) {
     if (path.empty()) continue;
     const bool is_lhat = d.Lhat && c == *d.Lhat;
     out += std::string("<path class=\"") + (is_lhat ? "level lhat" : "level") + "\" fill=\"none\" stroke=\"" +
-           (is_lhat ? "#1f5fa8" : "#7a8ca8") + "\" stroke-width=\"" + (is_lhat ? "2" : "0.9") + "\" d=\"" + path +
+           (is_lhat ? "#ef6c00" : "#7a8ca8") + "\" stroke-width=\"" + (is_lhat ? "2" : "0.9") + "\" d=\"" + path +
            "\"/>\n";
   }
   // Balls: their circles in the slice plane (radius sqrt(R^2 - |fixed off the plane|^2)).
@@ -361,8 +387,13 @@ std::string RenderSvgPhase(const PhasePlaneData& d) {
   };
   row("<rect x=\"" + Num(left) + "\" y=\"" + Num(ly - 6) + "\" width=\"12\" height=\"12\" fill=\"#e3f3e3\"/><rect x=\"" +
           Num(left + 12) + "\" y=\"" + Num(ly - 6) + "\" width=\"12\" height=\"12\" fill=\"#f9d9d9\"/>",
-      "green: w > 0, red: w <= 0 (" + d.w_note + ")");
-  if (d.Lhat) row(patch("url(#" + id + "-hatch)"), "{L <= Lhat}, Lhat = " + FormatApprox(*d.Lhat, 4) + " (sampled)");
+      "sign of the decay rate w: green w > 0, red w ≤ 0");
+  out += "<text x=\"" + Num(left + 34) + "\" y=\"" + Num(ly + 2) + "\" font-size=\"11\" fill=\"#555555\">" +
+         EscapeHtml(d.w_note) + "</text>\n";
+  ly += 16;
+  if (d.Lhat)
+    row(patch("url(#" + id + "-hatch)"), "{L ≤ Lhat} hatched, boundary orange; Lhat = " + FormatApprox(*d.Lhat, 4) +
+                                            " (L sampled at the nodes)");
   std::string lv;
   for (double c : d.levels) lv += (lv.empty() ? "" : ", ") + FormatApprox(c, 3);
   row(line("#7a8ca8", false), "level sets of L" + (lv.empty() ? std::string(" (none in view)") : " at " + lv));
@@ -372,7 +403,8 @@ std::string RenderSvgPhase(const PhasePlaneData& d) {
   }
   for (const PhaseBox& b : d.boxes) row(patch("#e9a9a9"), b.label + " (interval box, projected)");
   if (!d.trajectories.empty())
-    row(line("#6a3d9a", false), std::to_string(d.trajectories.size()) + " trajectories (projected)");
+    row(line("#6a3d9a", false), std::to_string(d.trajectories.size()) +
+                                    (d.trajectories.size() == 1 ? " trajectory" : " trajectories") + " (projected)");
   out += "</svg>\n";
   return out;
 }

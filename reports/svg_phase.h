@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "bounds/certify.h"
 #include "bounds/problem.h"
 
 namespace fbv::reports {
@@ -60,7 +61,7 @@ struct PhasePlaneData {
   std::vector<PhaseBall> balls;
   std::vector<PhaseBox> boxes;
   std::vector<PhaseTrajectory> trajectories;
-  std::string w_note = "w sampled in double at the grid nodes (corners of U): not certified";
+  std::string w_note = "w sampled in double at the grid nodes, u at the corners and centre of U: not certified";
 };
 
 /// What to sample.
@@ -82,6 +83,13 @@ struct PhaseSliceRequest {
 /// derivative min over the active gradients, double) on the grid. Throws std::invalid_argument
 /// for coordinates out of range or i == j.
 PhasePlaneData SamplePhasePlane(const bounds::Problem& problem, const PhaseSliceRequest& request);
+
+/// The request for the main job's result: coordinates (x1, x2), the other coordinates fixed at
+/// the counterexample's (0 without one), Lhat (upper end), the balls B_s (lower end of s), B_S
+/// (upper end of S) and B_Rc, and the counterexample as a box. The view is the square around the
+/// slice point that holds B_Rc (or B_S), enlarged to hold the counterexample.
+/// @pre result.n >= 2 (a 1-D problem has no phase plane: skip the picture).
+PhaseSliceRequest PhaseRequestFor(const bounds::CertifyResult& result);
 
 /// The data as a JSON object (NaN as null) and back; PhasePlaneFromJson ignores what it does not
 /// know and returns nullopt when the grid is missing or inconsistent.

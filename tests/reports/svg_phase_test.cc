@@ -105,6 +105,36 @@ TEST(SvgPhaseTest, EndiSliceThroughTheOrigin) {
   Save("phase_endi_slice.svg", svg);
 }
 
+TEST(SvgPhaseTest, RequestForAMainJobResultSlicesThroughTheCounterexample) {
+  bounds::CertifyResult r;
+  r.n = 3;
+  r.m = 2;
+  r.S = bounds::Interval(1.0);
+  r.s = bounds::Interval(0.4);
+  r.quantities.Rc = 1.2;
+  r.quantities.Lhat.enclosure = bounds::Interval(0.5, 0.625);
+  bounds::DecayViolation v;
+  v.x = bounds::Vec{{0.3, -1.5, 0.1}};
+  v.norm = v.x.norm();
+  r.counterexample = v;
+  const PhaseSliceRequest q = PhaseRequestFor(r);
+  EXPECT_EQ(q.i, 0);
+  EXPECT_EQ(q.j, 1);
+  ASSERT_EQ(q.fixed.size(), 3u);
+  EXPECT_EQ(q.fixed[2], 0.1);
+  ASSERT_TRUE(q.Lhat.has_value());
+  EXPECT_EQ(*q.Lhat, 0.625);
+  ASSERT_EQ(q.balls.size(), 3u);
+  EXPECT_EQ(q.balls[2].name, "B_Rc");
+  EXPECT_DOUBLE_EQ(q.half_width, 1.15 * 1.5);  // holds the counterexample
+  const auto p = clf::MakeProblem("ni");
+  const std::string svg = RenderSvgPhase(SamplePhasePlane(*p, q));
+  EXPECT_TRUE(IsWellFormed(svg));
+  EXPECT_EQ(Count(svg, "class=\"box\""), 1);
+  EXPECT_NE(svg.find("slice x3 = 0.1"), std::string::npos);
+  Save("phase_ni_counterexample.svg", svg);
+}
+
 TEST(SvgPhaseTest, BadJsonGivesNothingAndBadCoordinatesThrow) {
   EXPECT_FALSE(PhasePlaneFromJson(nlohmann::json::object()).has_value());
   EXPECT_FALSE(PhasePlaneFromJson(nlohmann::json{{"coordinates", {0, 1}}, {"x_range", {0, 1}}, {"y_range", {0, 1}},
