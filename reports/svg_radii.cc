@@ -171,7 +171,7 @@ std::string RenderSvgRadiusAxis(const RadiiSpec& spec) {
     row_end[row] = x + width;
     const double ty = axis_y - 14 - 18 * row;
     const std::string color = EscapeHtml(r->color);
-    out += "<line class=\"radius-marker\" x1=\"" + SvgNumber(x) + "\" y1=\"" + SvgNumber(ty + 3) + "\" x2=\"" +
+    out += "<line class=\"radius\" x1=\"" + SvgNumber(x) + "\" y1=\"" + SvgNumber(ty + 3) + "\" x2=\"" +
            SvgNumber(x) + "\" y2=\"" + SvgNumber(axis_y + 7) + "\" stroke=\"" + color + "\" stroke-width=\"2\"" +
            (r->dashed ? " stroke-dasharray=\"3 2\"" : "") + "/>\n";
     out += "<text x=\"" + SvgNumber(x + 3) + "\" y=\"" + SvgNumber(ty) + "\" fill=\"" + color + "\">" +

@@ -40,7 +40,8 @@ std::string RenderSvgRadii(const RadiiSpec& spec);
 
 /// The radii as what they are: 1-D markers on one radius axis |x| (log10 when max/min > 20, else
 /// linear, from 0), the annulus as a shaded segment, labels staggered in rows so that close radii
-/// do not hide each other. Same spec and "not drawn" rule as RenderSvgRadii.
+/// do not hide each other. Same spec, "not drawn" rule and class="radius" per drawn radius as
+/// RenderSvgRadii, so either can draw the report's radii section.
 std::string RenderSvgRadiusAxis(const RadiiSpec& spec);
 
 }  // namespace fbv::reports

@@ -155,7 +155,7 @@ TEST(SvgRadiusAxisTest, MarkersOnOneAxisNotCircles) {
   const std::string svg = RenderSvgRadiusAxis(spec);
   EXPECT_TRUE(IsWellFormed(svg));
   EXPECT_EQ(Count(svg, "<circle"), 0);
-  EXPECT_EQ(Count(svg, "class=\"radius-marker\""), 5);
+  EXPECT_EQ(Count(svg, "class=\"radius\""), 5);  // the class RenderSvgRadii gives its circles
   EXPECT_EQ(Count(svg, "class=\"annulus\""), 1);
   EXPECT_NE(svg.find("bad = nan (not drawn)"), std::string::npos);
   EXPECT_NE(svg.find("log scale"), std::string::npos);

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "reports/html_format.h"
+#include "reports/report.h"
+#include "tests/reports/report_test_utilities.h"
 
 namespace fbv::reports {
 namespace {
@@ -66,6 +68,29 @@ TEST(TableFormatTest, InputsEchoedAsTyped) {
   EXPECT_EQ(FormatTyped(0.85, 0.85), "0.85");
   // Wide enclosures (computed quantities) stay enclosures.
   EXPECT_EQ(FormatTyped(0.79, 0.81), FormatEnclosure(0.79, 0.81));
+}
+
+TEST(TableFormatTest, CellsAreNotBrokenInsideWords) {
+  // "quan ntit y", "REF UTE D": table cells may wrap between words only, verdicts not at all.
+  const std::string html = RenderHtml(test::LoadFixture("certify_e1_certified.json"));
+  const std::string style = html.substr(0, html.find("</style>"));
+  EXPECT_EQ(style.find("overflow-wrap: anywhere"), std::string::npos);
+  EXPECT_EQ(style.find("word-break: break-all"), std::string::npos);
+  EXPECT_NE(style.find("th, td {"), std::string::npos);
+  EXPECT_NE(style.find("overflow-wrap: break-word; word-break: normal; hyphens: manual;"), std::string::npos);
+  EXPECT_NE(style.find(".verdict, .verdict-word, td.verdict { white-space: nowrap; }"), std::string::npos);
+  EXPECT_NE(style.find("thead th { white-space: nowrap; }"), std::string::npos);
+}
+
+TEST(TableFormatTest, MarkdownParametersEchoTheTypedInputs) {
+  nlohmann::json doc = test::LoadFixture("certify_e1_certified.json");
+  // S = 0.8 as the main job stores it: the tight enclosure of the decimal.
+  doc["parameters"]["S"] = {{"lo", 0.79999999999999993}, {"hi", 0.80000000000000004}};
+  doc["parameters"]["ebar"] = {{"lo", 0.79999999999999993}, {"hi", 0.80000000000000004}};  // computed: stays an enclosure
+  const std::string md = RenderMarkdown(doc);
+  EXPECT_NE(md.find("| S | S | 0.8 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| S | S | \\[0.799999"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ebar | ē | \\[0.799999, 0.800001\\] |"), std::string::npos) << md;
 }
 
 }  // namespace
