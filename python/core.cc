@@ -123,6 +123,19 @@ py::array_t<double> ToArray(const bounds::Vec& v) {
   return a;
 }
 
+/// The names of the capabilities a problem has (bounds/problem.h), found by type.
+std::vector<std::string> Capabilities(const bounds::Problem& p) {
+  std::vector<std::string> out;
+  if (bounds::FindCapability<bounds::ExactFlow>(p)) out.push_back("exact_flow");
+  if (bounds::FindCapability<bounds::ControlAffine>(p)) out.push_back("control_affine");
+  if (bounds::FindCapability<bounds::JacobianFuEnclosure>(p)) out.push_back("jacobian_fu");
+  if (bounds::FindCapability<bounds::ClfHessian>(p)) out.push_back("hessian");
+  if (bounds::FindCapability<bounds::GradientNormEnclosure>(p)) out.push_back("gradient_norm");
+  if (bounds::FindCapability<bounds::DecayRateFeedback>(p)) out.push_back("decay_rate_feedback");
+  if (bounds::FindCapability<bounds::FiniteStepRateBound>(p)) out.push_back("finite_step_rate");
+  return out;
+}
+
 std::string Dump(const nlohmann::json& j) { return j.dump(2) + "\n"; }
 
 ProblemHandle Load(const std::string& name_or_path) {
@@ -139,10 +152,12 @@ std::string CertifyJson(const ProblemHandle& h, const std::string& method, const
                         const py::object& s, const py::object& ehat, const py::object& qhat,
                         const py::object& delta, const py::object& r, const py::object& alpha,
                         const py::object& margin, double tol, double budget_seconds, bool parallel,
-                        bool find_S, double find_S_budget_seconds, const std::string& command_line) {
+                        bool find_S, double find_S_budget_seconds, const std::string& command_line,
+                        const std::string& construction) {
   const auto t0 = Clock::now();
   bounds::CertifyOptions co;
   co.method = method;
+  co.construction = construction;
   co.S = OptionalInterval(S, "S");
   co.s = OptionalInterval(s, "s");
   co.ehat = OptionalInterval(ehat, "ehat");
@@ -379,6 +394,19 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("n", [](const ProblemHandle& h) { return h.problem->n(); })
       .def_property_readonly("m", [](const ProblemHandle& h) { return h.problem->m(); })
       .def_property_readonly("control_affine", [](const ProblemHandle& h) { return h.problem->control_affine(); })
+      .def_property_readonly("capabilities", [](const ProblemHandle& h) { return Capabilities(*h.problem); })
+      .def("exact_flow",
+           [](const ProblemHandle& h, const py::array_t<double, py::array::c_style | py::array::forcecast>& x,
+              const py::array_t<double, py::array::c_style | py::array::forcecast>& u,
+              const py::array_t<double, py::array::c_style | py::array::forcecast>& q, double t) {
+             const auto* flow = bounds::FindCapability<bounds::ExactFlow>(*h.problem);
+             if (flow == nullptr)
+               throw bounds::UsageError("exact_flow: problem '" + h.problem->name() +
+                                        "' has no closed-form sample-and-hold flow (only the built-in endi has one)");
+             const int n = h.problem->n();
+             return ToArray(flow->Flow(ToVec(x, n, "exact_flow: x"), ToVec(u, h.problem->m(), "exact_flow: u"),
+                                       ToVec(q, n, "exact_flow: q"), t));
+           })
       .def_property_readonly("input_box",
                              [](const ProblemHandle& h) {
                                std::vector<std::pair<double, double>> U;
@@ -408,7 +436,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("certify", &CertifyJson, py::arg("problem"), py::arg("method"), py::arg("S"), py::arg("s"), py::arg("ehat"),
         py::arg("qhat"), py::arg("delta"), py::arg("r"), py::arg("alpha"), py::arg("margin"), py::arg("tol"),
         py::arg("budget_seconds"), py::arg("parallel"), py::arg("find_S"), py::arg("find_S_budget_seconds"),
-        py::arg("command_line"));
+        py::arg("command_line"), py::arg("construction") = "best");
   m.def("eval_point", &EvalPointJson, py::arg("problem"), py::arg("x"));
   m.def("eval_box", &EvalBoxJson, py::arg("problem"), py::arg("box"));
   m.def("verify", &VerifyJson, py::arg("problem"), py::arg("method"), py::arg("samples"), py::arg("delta"),

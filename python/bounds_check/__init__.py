@@ -155,6 +155,9 @@ class Problem:
     input_box = property(lambda self: self._handle.input_box, doc="U as [(lo, hi), ...]")
     defaults = property(lambda self: self._handle.defaults, doc="S, s, delta, r, alpha")
     control_affine = property(lambda self: self._handle.control_affine)
+    capabilities = property(lambda self: self._handle.capabilities,
+                            doc="the optional capabilities of the problem (found by type, not by name), "
+                                "e.g. ['exact_flow', 'control_affine'] for endi")
 
     def L(self, x):
         """L(x) in double arithmetic (a value, not an enclosure: see eval(box=...))."""
@@ -163,6 +166,11 @@ class Problem:
     def f(self, x, u):
         """f(x, u) in double arithmetic, as a numpy array."""
         return self._handle.f(x, u)
+
+    def exact_flow(self, x, u, q, t):
+        """x(t) from x(0) = x under constant u and disturbance q (x' = f(x, u) + q), in closed
+        form (docs/theory.md 6.4); UsageError for a problem without the exact_flow capability."""
+        return self._handle.exact_flow(x, u, q, t)
 
     def __repr__(self):
         return f"<bounds_check.Problem {self.name!r}: n = {self.n}, m = {self.m}>"
@@ -253,7 +261,9 @@ class CertifyResult(_Result):
     """The main job: verdict, reason, quantities {name: Quantity (lo, hi)}, bounds (Table 1 per
     method: {"paper": {key: (lo, hi)}, "provable": {...}, "rows": [...], "status"}), certified
     (ebar, qbar, delta lower ends when CERTIFIED), counterexample (REFUTED: x as a numpy array,
-    norm, min_dini as (lo, hi), why_in_annulus), find_S (with find_S=True)."""
+    norm, min_dini as (lo, hi), why_in_annulus), find_S (with find_S=True), construction (asked),
+    chosen (the construction deciding the verdict) and certificates (one dict per construction run:
+    construction, verdict, reason, region, delta, ebar, qbar, ... as in the JSON)."""
 
     def __init__(self, text, problem=None):
         super().__init__(text, problem)
@@ -272,6 +282,9 @@ class CertifyResult(_Result):
                     entry[side] = {k: _pair(v) for k, v in table[side].items() if isinstance(v, dict)}
             self.bounds[method] = entry
         self.certified = d.get("certified")
+        self.construction = d.get("construction")
+        self.chosen = d.get("chosen")
+        self.certificates = list(d.get("certificates", []))
         self.find_S = d.get("find_S")
         ce = d.get("counterexample")
         self.counterexample = None
@@ -349,7 +362,7 @@ class SimulateResult(_Result):
 
 def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=None, r=None,
             alpha=None, margin=None, tol=1e-3, budget_seconds=8.0, parallel=True, find_S=False,
-            find_S_budget_seconds=240.0):
+            find_S_budget_seconds=240.0, construction="best"):
     """The main job (`bounds-check --method M --problem P ...`), defaults as there.
 
     Radii and parameters: float/int (that exact double), str (the decimal's enclosure, as on the
@@ -359,10 +372,11 @@ def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=N
     p = _problem(problem)
     line = _call_line("certify", problem=p.name, method=method, S=S, s=s, ehat=ehat, qhat=qhat,
                       delta=delta, r=r, alpha=alpha, margin=margin, tol=tol,
-                      budget_seconds=budget_seconds, find_S=find_S or None)
+                      budget_seconds=budget_seconds, find_S=find_S or None,
+                      construction=None if construction == "best" else construction)
     text = _core.certify(p._handle, method, S, s, ehat, qhat, delta, r, alpha, margin, float(tol),
                          float(budget_seconds), bool(parallel), bool(find_S),
-                         float(find_S_budget_seconds), line)
+                         float(find_S_budget_seconds), line, str(construction))
     return CertifyResult(text, p)
 
 
