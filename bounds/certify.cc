@@ -54,8 +54,14 @@ std::optional<std::string> CertifyOptions::Validate() const {
     return "--budget-seconds must be > 0";
   if (max_boxes && *max_boxes < 1) return "--max-boxes must be >= 1";
   if (construction == "best") {
-    for (const Construction* c : Constructions())
-      if (auto msg = c->Validate(*this)) return *msg;
+    // "best" runs the constructions that apply (local certifies OBC only); one must.
+    std::string why;
+    for (const Construction* c : Constructions()) {
+      const auto msg = c->Validate(*this);
+      if (!msg) return std::nullopt;
+      why += (why.empty() ? "" : "; ") + c->id() + ": " + *msg;
+    }
+    return "no registered construction applies to these options (" + why + ")";
   } else if (auto msg = FindConstruction(construction)->Validate(*this)) {
     return *msg;
   }
@@ -77,8 +83,12 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   if (auto msg = o.Validate()) throw std::invalid_argument(*msg);
   const double t_start = Now();
   std::vector<const Construction*> run;
-  if (o.construction == "best") run = Constructions();
-  else run.push_back(FindConstruction(o.construction));
+  if (o.construction == "best") {
+    for (const Construction* c : Constructions())
+      if (!c->Validate(o)) run.push_back(c);
+  } else {
+    run.push_back(FindConstruction(o.construction));
+  }
   CertifyResult r;
   r.construction = o.construction;
   Evidence evidence;

@@ -33,8 +33,10 @@ struct CertifyOptions {
   /// named after its quantity; FindS sets the context "find-S step k/K, S = ..., last VERDICT".
   Progress* progress = nullptr;
   /// Which construction decides the verdict (bounds/constructions/registry.h): "paper",
-  /// "sublevel", "local", or "best" (every registered construction runs; see ChooseBest).
-  std::string construction = "best";
+  /// "sublevel", "local", or "best" (every registered construction that applies to the method
+  /// runs; see ChooseBest). Default "paper": the local construction has no wall-clock budget of its
+  /// own yet (on ENDI it runs for minutes), so "best" is opt-in until it has one.
+  std::string construction = "paper";
   /// Admissible-bound searches of the sharper constructions (docs/theory.md 10.3, "Admissible
   /// bounds"): when set, a construction may search for the largest certified delta (ebar, qbar
   /// fixed) instead of certifying the given delta only. Off by default (one certification).

@@ -26,7 +26,7 @@ namespace {
 /// Parsed root options (strings for the decimals, so that 0.1 is enclosed, not rounded).
 struct CheckOptions {
   std::string method = "obc";
-  std::string construction = "best";
+  std::string construction = "paper";
   std::string problem;
   std::string S, s, ehat, qhat, delta, r, alpha, margin;
   double tol = 1e-3;
@@ -292,7 +292,7 @@ const bool kRegistered = Register([](CLI::App& root, Dispatch& d) {
   root.add_option("--construction", o->construction,
                   "which construction decides the verdict: " + ConstructionIds() +
                       " or best (every registered one runs; the certified one with the largest delta "
-                      "wins, else a refutation, else inconclusive; default best)");
+                      "wins, else a refutation, else inconclusive; default paper)");
   root.add_option("--problem", o->problem, "built-in problem (endi, ni, e1..e5) or problem file");
   root.add_option("--S", o->S, "starting radius S (default: the problem's)");
   root.add_option("--s", o->s, "target radius s (default: the problem's)");

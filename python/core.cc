@@ -436,7 +436,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("certify", &CertifyJson, py::arg("problem"), py::arg("method"), py::arg("S"), py::arg("s"), py::arg("ehat"),
         py::arg("qhat"), py::arg("delta"), py::arg("r"), py::arg("alpha"), py::arg("margin"), py::arg("tol"),
         py::arg("budget_seconds"), py::arg("parallel"), py::arg("find_S"), py::arg("find_S_budget_seconds"),
-        py::arg("command_line"), py::arg("construction") = "best");
+        py::arg("command_line"), py::arg("construction") = "paper");
   m.def("eval_point", &EvalPointJson, py::arg("problem"), py::arg("x"));
   m.def("eval_box", &EvalBoxJson, py::arg("problem"), py::arg("box"));
   m.def("verify", &VerifyJson, py::arg("problem"), py::arg("method"), py::arg("samples"), py::arg("delta"),

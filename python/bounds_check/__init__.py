@@ -362,7 +362,7 @@ class SimulateResult(_Result):
 
 def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=None, r=None,
             alpha=None, margin=None, tol=1e-3, budget_seconds=8.0, parallel=True, find_S=False,
-            find_S_budget_seconds=240.0, construction="best"):
+            find_S_budget_seconds=240.0, construction="paper"):
     """The main job (`bounds-check --method M --problem P ...`), defaults as there.
 
     Radii and parameters: float/int (that exact double), str (the decimal's enclosure, as on the
@@ -373,7 +373,7 @@ def certify(problem, method="obc", S=None, s=None, ehat=None, qhat=None, delta=N
     line = _call_line("certify", problem=p.name, method=method, S=S, s=s, ehat=ehat, qhat=qhat,
                       delta=delta, r=r, alpha=alpha, margin=margin, tol=tol,
                       budget_seconds=budget_seconds, find_S=find_S or None,
-                      construction=None if construction == "best" else construction)
+                      construction=None if construction == "paper" else construction)
     text = _core.certify(p._handle, method, S, s, ehat, qhat, delta, r, alpha, margin, float(tol),
                          float(budget_seconds), bool(parallel), bool(find_S),
                          float(find_S_budget_seconds), line, str(construction))

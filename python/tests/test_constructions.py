@@ -21,9 +21,11 @@ def test_paper_construction_entry_matches_the_result_and_the_cli(tmp_path):
     assert code == 0
 
 
-def test_best_is_the_default():
-    r = bc.certify("e1", method="obc", budget_seconds=60.0)
+def test_paper_is_the_default_and_best_runs_every_construction():
+    assert bc.certify("e1", method="obc", budget_seconds=60.0).construction == "paper"
+    r = bc.certify("e1", method="obc", budget_seconds=60.0, construction="best")
     assert r.construction == "best"
+    assert len(r.certificates) == 3
     assert r.certificates[0]["construction"] == "paper"
     assert r.chosen in [c["construction"] for c in r.certificates]
 

@@ -84,6 +84,12 @@ TEST(ConstructionRegistryTest, UnknownConstructionIsAnErrorNamingTheRegisteredOn
   EXPECT_FALSE(o.Validate().has_value());
   o.construction = "paper";
   EXPECT_FALSE(o.Validate().has_value());
+  // best runs what applies: the local construction certifies OBC only, so DiA runs paper and sublevel.
+  o.construction = "best";
+  o.method = "dia";
+  EXPECT_FALSE(o.Validate().has_value());
+  o.construction = "local";
+  EXPECT_TRUE(o.Validate().has_value());
 }
 
 TEST(ConstructionRegistryTest, ThePaperEntryCarriesTheVerdictAndDeltaOfCertify) {
@@ -121,8 +127,10 @@ TEST(ConstructionRegistryTest, ThePaperEntryCarriesTheVerdictAndDeltaOfCertify) 
   const CertifyResult r = Certify(*p, Seed("obc", "best"));
   ASSERT_EQ(r.certificate.verdict, Verdict::kCertified) << r.certificate.reason;
   ASSERT_NE(r.Chosen(), nullptr);
-  EXPECT_EQ(r.Chosen()->ebar.lower(), r.ebar.lower());
-  EXPECT_EQ(r.Chosen()->qbar.lower(), r.qbar.lower());
+  EXPECT_EQ(r.Chosen()->certificate.verdict, r.certificate.verdict);
+  // The paper's fields of CertifyResult are the paper entry's, whichever construction decides.
+  EXPECT_EQ(r.certificates[0].ebar.lower(), r.ebar.lower());
+  EXPECT_EQ(r.certificates[0].qbar.lower(), r.qbar.lower());
   EXPECT_EQ(r.certificates[0].construction, "paper");
 }
 

@@ -51,13 +51,23 @@ TEST(ConstructionCliTest, PaperGivesOneCertificateWithTheDocumentsVerdict) {
   EXPECT_NE(out.find("* paper         CERTIFIED"), std::string::npos) << out;
 }
 
-TEST(ConstructionCliTest, BestIsTheDefaultAndRunsEveryRegisteredConstruction) {
+TEST(ConstructionCliTest, PaperIsTheDefault) {
+  const std::string json = ::testing::TempDir() + "/e1_default.json";
+  std::string out;
+  RunCli("--method obc --problem e1 --max-boxes 100000 --json " + json, &out);
+  const nlohmann::json j = ReadJson(json);
+  EXPECT_EQ(j["construction"], "paper");
+  ASSERT_EQ(j["certificates"].size(), 1u);
+  EXPECT_EQ(j["certificates"][0]["construction"], "paper");
+}
+
+TEST(ConstructionCliTest, BestRunsEveryRegisteredConstruction) {
   const std::string json = ::testing::TempDir() + "/e1_best.json";
   std::string out;
-  const int code = RunCli("--method obc --problem e1 --max-boxes 100000 --json " + json, &out);
+  const int code = RunCli("--method obc --problem e1 --construction best --max-boxes 100000 --json " + json, &out);
   const nlohmann::json j = ReadJson(json);
   EXPECT_EQ(j["construction"], "best");
-  ASSERT_GE(j["certificates"].size(), 1u);
+  ASSERT_EQ(j["certificates"].size(), 3u) << out;  // paper, sublevel, local
   EXPECT_EQ(j["certificates"][0]["construction"], "paper");  // the reference row first
   bool chosen_found = false;
   for (const auto& c : j["certificates"])

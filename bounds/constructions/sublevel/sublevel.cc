@@ -10,7 +10,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "bounds/certify.h"
+#include "bounds/constructions/paper/paper_construction.h"  // MainJobQuantityOptions
 #include "bounds/decay.h"
 
 namespace fbv::bounds {
