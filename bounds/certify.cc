@@ -1,6 +1,7 @@
 #include "bounds/certify.h"
 
 #include "bounds/constructions/registry.h"
+#include "bounds/clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -15,9 +16,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 /// "paper, sublevel, local": the registered ids, for messages.
 std::string RegisteredIds() {
@@ -81,7 +79,7 @@ const ConstructionResult* CertifyResult::Chosen() const {
 
 CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
   if (auto msg = o.Validate()) throw std::invalid_argument(*msg);
-  const double t_start = Now();
+  const double t_start = NowSeconds();
   std::vector<const Construction*> run;
   if (o.construction == "best") {
     for (const Construction* c : Constructions())
@@ -131,12 +129,12 @@ CertifyResult Certify(const Problem& p, const CertifyOptions& o) {
       if (c->counterexample) r.counterexample = c->counterexample->violation;
     }
   }
-  r.seconds = Now() - t_start;
+  r.seconds = NowSeconds() - t_start;
   return r;
 }
 
 FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_seconds, int max_trials) {
-  const double t_start = Now();
+  const double t_start = NowSeconds();
   FindSResult out;
   const ProblemDefaults def = p.defaults();
   const double s = o.s ? o.s->upper() : def.s;
@@ -154,7 +152,7 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
                             std::to_string(max_trials) + ", S = " + S_text;
       if (!out.trials.empty()) context += ", last " + ToString(out.trials.back().verdict);
       if (std::isfinite(budget_seconds))
-        context += ", " + FormatDuration(std::max(0.0, budget_seconds - (Now() - t_start))) + " left";
+        context += ", " + FormatDuration(std::max(0.0, budget_seconds - (NowSeconds() - t_start))) + " left";
       o.progress->SetContext(context);
     }
     CertifyResult r = Certify(p, co);
@@ -169,7 +167,7 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
     return r;
   };
   const auto time_left = [&] {
-    return std::isinf(budget_seconds) || budget_seconds - (Now() - t_start) > 0.5 * co.budget_seconds;
+    return std::isinf(budget_seconds) || budget_seconds - (NowSeconds() - t_start) > 0.5 * co.budget_seconds;
   };
   double lo = s;      // largest S known certified (s itself is the trivial lower end)
   double hi = S0;     // smallest S known not certified
@@ -226,7 +224,7 @@ FindSResult FindS(const Problem& p, const CertifyOptions& o, double budget_secon
                                    : "certified up to the largest S tried";
   }
   if (o.progress) o.progress->SetContext("");
-  out.seconds = Now() - t_start;
+  out.seconds = NowSeconds() - t_start;
   return out;
 }
 

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "bounds/numeric.h"
+
 namespace fbv::bounds {
 
 namespace {
@@ -133,17 +135,7 @@ InputMinimum MinimizeOverInputs(const Problem& p, const Vec& x, const Vec& g) {
 
 namespace {
 
-IVec PointBoxOf(const Vec& x) {
-  IVec b(x.size());
-  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
-  return b;
-}
 
-Interval Dot(const IVec& a, const IVec& b) {
-  Interval d(0.0);
-  for (int i = 0; i < a.size(); ++i) d += a[i] * b[i];
-  return d;
-}
 
 /// An enclosure of B(x) over the box for a control-affine f = f0 + B u: Problem::JacobianFu when
 /// the model gives it (*from_model = true), else the difference quotients
@@ -239,7 +231,7 @@ Interval EncloseDecayRateOnBox(const Problem& p, const IVec& box) {
     for (const Vec& v : tried)
       if (v == u) return;
     tried.push_back(u);
-    const Interval d = p.EncloseDini(box, PointBoxOf(u));
+    const Interval d = p.EncloseDini(box, PointBox(u));
     if (!IsEmpty(d) && !std::isnan(d.upper())) w_lower = std::max(w_lower, -d.upper());
   };
 
@@ -259,7 +251,7 @@ Interval EncloseDecayRateOnBox(const Problem& p, const IVec& box) {
       r_in[j] = std::max(0.0, std::min(below.lower(), above.lower()));
       r_out[j] = std::max(below.upper(), above.upper());
     }
-    const IVec f_u0 = pieces.empty() ? IVec() : p.F(box, PointBoxOf(u0));
+    const IVec f_u0 = pieces.empty() ? IVec() : p.F(box, PointBox(u0));
     IVec common(m);
     for (int j = 0; j < m; ++j) common[j] = Interval::empty();
     bool first = true, upper_ok = !pieces.empty();

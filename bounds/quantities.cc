@@ -2,6 +2,8 @@
 
 #include "bounds/decay.h"
 #include "bounds/quantity_table.h"
+#include "bounds/clock.h"
+#include "bounds/numeric.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,15 +21,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
-IVec PointBox(const Vec& x) {
-  IVec b(x.size());
-  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
-  return b;
-}
 
 IVec InputBox(const Problem& p) {
   IVec u(p.m());
@@ -169,9 +163,9 @@ void Absorb(Quantity& q, const BnbResult& r) {
   q.stopped_by = Worse(q.stopped_by, BudgetOf(r.stop));
 }
 
-/// Now() < end; otherwise records that the clock ended `q`'s phase loop and returns false.
+/// NowSeconds() < end; otherwise records that the clock ended `q`'s phase loop and returns false.
 bool BeforeDeadline(double end, Quantity& q) {
-  if (Now() < end) return true;
+  if (NowSeconds() < end) return true;
   q.stopped_by = Worse(q.stopped_by, BudgetStop::kSeconds);
   return false;
 }
@@ -333,7 +327,7 @@ BnbResult EncloseLipf(const Problem& p, double R, const BnbOptions& options, boo
 
 double SstarLowerBound(const Problem& p, double S, double seconds, bool* clock_stopped) {
   const int n = p.n();
-  const double end = Now() + seconds;
+  const double end = NowSeconds() + seconds;
   std::mt19937_64 gen(kEarlySearchSeed + 1);
   std::normal_distribution<double> n01;
   const auto direction = [&] {
@@ -348,7 +342,7 @@ double SstarLowerBound(const Problem& p, double S, double seconds, bool* clock_s
   double tau = -kInf;
   bool cut = false;
   const auto time_left = [&] {
-    if (Now() < end) return true;
+    if (NowSeconds() < end) return true;
     cut = true;
     return false;
   };
@@ -382,7 +376,7 @@ double SstarLowerBound(const Problem& p, double S, double seconds, bool* clock_s
 ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, long max_boxes, double seconds) {
   const int n = p.n();
   ExteriorCheck out;
-  const double end = Now() + seconds;
+  const double end = NowSeconds() + seconds;
   // |x| >= R implies max_i |x_i| >= R / sqrt(n) >= c.
   const double c = (Interval(R) / sqrt(Interval(static_cast<double>(n)))).lower();
   if (!(c > 0.0) || !std::isfinite(c) || std::isnan(tau)) {
@@ -427,7 +421,7 @@ ExteriorCheck SublevelSetMissesExterior(const Problem& p, double R, double tau, 
       out.reason = "box budget of " + std::to_string(max_boxes) + " exhausted";
       return out;
     }
-    if (Now() > end) {
+    if (NowSeconds() > end) {
       out.reason = "time budget exhausted";
       return out;
     }
@@ -516,7 +510,7 @@ class CounterexampleSampler {
 struct PipelineRun {
   PipelineRun(const Problem& problem, const QuantityOptions& options)
       : p(problem), o(options), n(problem.n()), Lobj(LObjective(problem)), U(problem.input_box()),
-        t_start(Now()) {
+        t_start(NowSeconds()) {
     for (const SearchShare& s : kSearchShares) pending += s.fraction;
   }
   const Problem& p;
@@ -535,13 +529,13 @@ struct PipelineRun {
     double fraction = 0.0;
     for (const SearchShare& s : kSearchShares)
       if (std::string_view(s.phase) == phase) fraction = s.fraction;
-    const double remaining = std::max(0.0, o.budget_seconds - (Now() - t_start));
+    const double remaining = std::max(0.0, o.budget_seconds - (NowSeconds() - t_start));
     const double share = pending > fraction ? remaining * fraction / pending : remaining;
     pending = std::max(0.0, pending - fraction);
     return share;
   }
   /// Records the wall time of a phase begun at t0.
-  void Phase(const std::string& name, double t0) { Q.phase_seconds.emplace_back(name, Now() - t0); }
+  void Phase(const std::string& name, double t0) { Q.phase_seconds.emplace_back(name, NowSeconds() - t0); }
 };
 
 /// 0. Early counterexample search on shat/2 <= |x| <= Sstar_lo, which lies inside the wbar annulus
@@ -555,7 +549,7 @@ void EarlyCounterexampleSearch(PipelineRun& run) {
   // 0. Early counterexample search on shat/2 <= |x| <= Sstar_lo, which lies inside the wbar
   //    annulus sstar/2 <= |x| <= Rc whatever sstar <= shat and Rc >= Sstar >= Sstar_lo >= S turn
   //    out to be (SstarLowerBound: points certified in the sublevel set {L <= Lhat}).
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   // Sstar >= Sstar_lo (a certified point of {L <= Lhat} at that norm): the early search may place
   // counterexamples up to it, so the Sstar search below starts there too.
   bool clock_cut = false;
@@ -566,11 +560,11 @@ void EarlyCounterexampleSearch(PipelineRun& run) {
     const double inner = (o.s - o.ehat - o.qhat).upper() / 2.0;
     const double outer = std::max(o.S.lower(), Sstar_lo);
     // First B_S (the counterexample a user expects to see), then out to Sstar_lo.
-    const double end = Now() + kShareEarlySearch * o.budget_seconds;
+    const double end = NowSeconds() + kShareEarlySearch * o.budget_seconds;
     bool early_cut = false;
     CounterexampleSampler sampler(kEarlySearchSeed);
     const auto before_end = [&] {
-      if (Now() < end) return true;
+      if (NowSeconds() < end) return true;
       early_cut = true;
       return false;
     };
@@ -616,7 +610,7 @@ void ComputeLhat(PipelineRun& run) {
   const Objective& Lobj = run.Lobj;
   Quantities& Q = run.Q;
   // 1. Lhat = sup_{|x| <= S} L.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.Lhat = NewQuantity("Lhat");
   {
     const BnbResult r =
@@ -639,7 +633,7 @@ void ComputeSstar(PipelineRun& run) {
   const double Sstar_lo = run.Sstar_lo;
   // 2. Sstar = sup{|x| : L(x) <= Lhat} (docs/theory.md 2.3.1): the smallest R found with L > Lhat.hi
   //    on the shell R <= |x| <= R + shell, then proven on all of |x| >= R + shell.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   const double default_margin = (o.ehat + o.qhat).upper();
   const double margin = o.margin ? *o.margin : default_margin;
   run.margin = margin;
@@ -663,10 +657,10 @@ void ComputeSstar(PipelineRun& run) {
     const auto prove_in_sublevel = [&](const Vec& z, const Interval& Lz) {
       if (!IsEmpty(Lz) && Lz.upper() <= tau_lo) proven_lo = std::max(proven_lo, NormOf(z).lower());
     };
-    const double phase_end = Now() + sstar_share;
+    const double phase_end = NowSeconds() + sstar_share;
     std::optional<Vec> below;  // a point found with L <= tau (witness of a refuted shell)
     const auto shell_above = [&](double R) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "Sstar");
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - NowSeconds()), "Sstar");
       bo.threshold = tau;
       bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold shell
       // The outer radius rounded up: the proven shell is at least `shell` wide (the "Sstar shell"
@@ -737,10 +731,10 @@ void ComputeSstar(PipelineRun& run) {
       // The radius search above runs to the end of the phase; the proof of the annulus and the
       // exterior gets what is left, at least a quarter of the phase's share (taken from the later
       // phases; on E5 it needs about a tenth).
-      const double proof_end = std::max(phase_end, Now() + 0.25 * sstar_share);
+      const double proof_end = std::max(phase_end, NowSeconds() + 0.25 * sstar_share);
       std::optional<Vec> beyond;
       if (far_inner < R_outer) {
-        BnbOptions bo = SearchOptions(o, std::max(1e-3, proof_end - Now()), "Sstar");
+        BnbOptions bo = SearchOptions(o, std::max(1e-3, proof_end - NowSeconds()), "Sstar");
         bo.threshold = tau;
         bo.rel_tol = 0.1 * o.tol;
         const BnbResult r = Minimize(Lobj, Region::Annulus(n, far_inner, R_outer), bo);
@@ -755,7 +749,7 @@ void ComputeSstar(PipelineRun& run) {
       if (!beyond && failure.empty()) {
         const double R_ext = std::max(R_outer, far_inner);
         const ExteriorCheck ext = SublevelSetMissesExterior(
-            p, R_ext, tau, std::min(o.max_boxes, kSstarExteriorMaxBoxes), std::max(1e-3, proof_end - Now()));
+            p, R_ext, tau, std::min(o.max_boxes, kSstarExteriorMaxBoxes), std::max(1e-3, proof_end - NowSeconds()));
         Q.Sstar.boxes += ext.boxes;
         if (ext.proven) enclosed = true;
         else if (ext.point) beyond = ext.point;
@@ -809,7 +803,7 @@ void ComputeLhatstar(PipelineRun& run) {
   Quantities& Q = run.Q;
   const double Sstar_hi = Q.Rstar;
   // 3. Lhatstar = sup_{|x| <= Rstar} L.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   const double lhatstar_share = run.DeadlineShare("Lhatstar");
   if (std::isfinite(Q.Rstar)) {
     const BnbResult r = Maximize(Lobj, Region::Ball(n, Sstar_hi),
@@ -829,7 +823,7 @@ void ComputeLipL(PipelineRun& run) {
   Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 4. LipL on B_Rc: max over possibly-active pieces of |grad_x G| (Clarke bound).
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.LipL = NewQuantity("LipL");
   Q.LipL.note = "sup over |x| <= Rc of |grad_x G| over the pieces that can be active (Clarke)";
   const double lipl_share = run.DeadlineShare("LipL");
@@ -874,7 +868,7 @@ void ComputeLipf(PipelineRun& run) {
   Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 5. Lipf = sup over B_Rc x U of the spectral norm of df/dx.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.Lipf = NewQuantity("Lipf");
   Q.Lipf.note = "sup over |x| <= Rc, u in U of the spectral norm of df/dx";
   const double lipf_share = run.DeadlineShare("Lipf");
@@ -898,7 +892,7 @@ void ComputeMtilde(PipelineRun& run) {
   Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 6. Mtilde = sup over B_Rc x U of |f|.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.Mtilde = NewQuantity("Mtilde");
   Q.Mtilde.note = "sup over |x| <= Rc, u in U of |f(x, u)|";
   const double mtilde_share = run.DeadlineShare("Mtilde");
@@ -962,7 +956,7 @@ void ComputeLhatLower(PipelineRun& run) {
   Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 8. lhat = inf over shat <= |x| <= Rc of L.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.lhat = NewQuantity("lhat");
   Q.lhat.note = "inf of L over shat.lo <= |x| <= Rc (alpha1(shat) within the constants ball)";
   const double lhat_share = run.DeadlineShare("lhat");
@@ -983,15 +977,15 @@ void ComputeSstarCore(PipelineRun& run) {
   const Objective& Lobj = run.Lobj;
   Quantities& Q = run.Q;
   // 9. sstar = largest rho with sup_{|x| <= rho} L < lhat.lo / 4.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.sstar = NewQuantity("sstar");
   Q.sstar.note = "largest rho found with sup of L over |x| <= rho below lhat.lo / 4";
   const double sstar_share2 = run.DeadlineShare("sstar");
   if (Q.lhat.ok() && Q.lhat.enclosure.lower() > 0.0) {
     const double tau = (Interval(Q.lhat.enclosure.lower()) / Interval(4.0)).lower();
-    const double phase_end = Now() + sstar_share2;
+    const double phase_end = NowSeconds() + sstar_share2;
     const auto ball_below = [&](double rho) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "sstar");
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - NowSeconds()), "sstar");
       bo.threshold = tau;
       bo.rel_tol = 0.1 * o.tol;  // decide rather than stop at the gap of a near-threshold ball
       const BnbResult r = Maximize(Lobj, Region::Ball(n, rho), bo);
@@ -1024,7 +1018,7 @@ void ComputeWbar(PipelineRun& run) {
   Quantities& Q = run.Q;
   const bool have_Rc = std::isfinite(Q.Rc);
   // 10. wbar = inf over sstar/2 <= |x| <= Rc of w.
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   Q.wbar = NewQuantity("wbar");
   Q.wbar.note =
       "inf of w(x) = -min_u D_{f(x,u)} L(x) over sstar.lo/2 <= |x| <= Rc (E1); lower end from "
@@ -1033,14 +1027,14 @@ void ComputeWbar(PipelineRun& run) {
   if (have_Rc && Q.sstar.ok()) {
     const double inner = (Interval(Q.sstar.enclosure.lower()) / Interval(2.0)).lower();
     const Region annulus = Region::Annulus(n, inner, Q.Rc);
-    const double phase_end = Now() + wbar_share;
+    const double phase_end = NowSeconds() + wbar_share;
     // Sampling pass for counterexample candidates (radius uniform in [inner, Rc]).
     CounterexampleSampler sampler(kWbarSamplingSeed);
     if (!Q.violation)
       Q.violation = sampler.Search(p, inner, Q.Rc, annulus, 400 * n,
                                    [&] { return BeforeDeadline(phase_end, Q.wbar); }, "sstar/2 <= |x| <= Rc");
     if (!Q.violation) {
-      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - Now()), "wbar");
+      BnbOptions bo = SearchOptions(o, std::max(1e-3, phase_end - NowSeconds()), "wbar");
       bo.stop_at_point = 0.0;  // a state with w <= 0 refutes (wbar > 0 is needed)
       const BnbResult r = MinimizeDecayRate(p, inner, Q.Rc, bo);  // bounds/decay.h
       Absorb(Q.wbar, r);

@@ -1,4 +1,5 @@
 #include "bounds/flow/flow_enclosure.h"
+#include "bounds/numeric.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,11 +73,6 @@ bool AllFinite(const IVec& x) {
   return true;
 }
 
-IVec PointBox(const Vec& c) {
-  IVec r(c.size());
-  for (int i = 0; i < c.size(); ++i) r[i] = Interval(c[i]);
-  return r;
-}
 
 /// f over X in mean-value form around the centre, intersected with the natural form.
 IVec MeanValueF(const Problem& p, const IVec& X, const IVec& u) {

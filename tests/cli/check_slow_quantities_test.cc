@@ -70,7 +70,14 @@ TEST(CheckSlowQuantitiesTest, BuiltinE5MatchesTheorySection8) {
   // certified lower bound must be positive and may not exceed the exact infimum's upper bound.
   ASSERT_TRUE(q.wbar.ok()) << q.wbar.stop;
   EXPECT_GT(q.wbar.enclosure.lower(), 0.0);
-  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694);
+  // The reference is the infimum over the exact annulus s*/2 <= |x|; the tool's annulus starts at
+  // sstar.lo/2 (5.8e-7 relative inside s*/2), where w may be smaller. Since the decay bound takes
+  // the exact minimum over U for control-affine f (docs/theory.md 11.1), the upper end is tight
+  // enough to see that difference: measured 9.8e-7 relative below the reference. The slack below
+  // is four times the relative radius gap (plus rounding): the annulus difference, not a tolerance
+  // on the tool.
+  const double radius_gap = 1.0 - q.sstar.enclosure.lower() / 0.06555240367;
+  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694 * (1.0 - 4.0 * radius_gap - 1e-9));
   // The certified lower end comes near w_NI's infimum (NiProblem::DecayRateLowerBound: the
   // feedback u = -c/|c| certifies boxes that meet the phi3 axis, where no constant input can).
   EXPECT_GT(q.wbar.enclosure.lower(), 0.9 * 0.001073990694);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "bounds/branch_and_bound.h"
+#include "bounds/numeric.h"
 
 namespace fbv::bounds::local {
 
@@ -21,11 +22,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-IVec PointBox(const Vec& c) {
-  IVec r(c.size());
-  for (int i = 0; i < c.size(); ++i) r[i] = Interval(c[i]);
-  return r;
-}
 
 /// Upper end of max over the gradient boxes of <g, d> (NaN when some product is not enclosed).
 double SupDot(const std::vector<IVec>& grads, const IVec& d) {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "bounds/branch_and_bound.h"
+#include "bounds/clock.h"
+#include "bounds/numeric.h"
 
 namespace fbv::bounds {
 
@@ -14,9 +16,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 Interval Lo(const Quantity& q) { return q.ok() ? Interval(q.enclosure.lower()) : Interval::empty(); }
 Interval Hi(const Quantity& q) { return q.ok() ? Interval(q.enclosure.upper()) : Interval::empty(); }
@@ -46,11 +45,6 @@ Table1Inputs MakeInputs(const PaperResult& r) {
   return in;
 }
 
-IVec PointBox(const Vec& x) {
-  IVec b(x.size());
-  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
-  return b;
-}
 
 /// Lower bound over the box of the finite-step decay rate -(L(x + delta f(x,u)) - L(x)) / delta,
 /// maximised over candidate inputs; the upper end is +inf (only the lower end is a proof).
@@ -251,7 +245,7 @@ Quantity FiniteStepCheck(const Problem& p, const PaperResult& r, const CertifyOp
   bo.parallel = o.parallel;
   bo.progress = o.progress;
   bo.progress_label = "A2";
-  bo.max_seconds = std::max(0.05, o.budget_seconds - (Now() - t_start));
+  bo.max_seconds = std::max(0.05, o.budget_seconds - (NowSeconds() - t_start));
   if (o.max_boxes) bo.max_boxes = *o.max_boxes;
   bo.threshold = r.quantities.wbar.enclosure.lower() / 2.0;
   const double inner = (Interval(r.quantities.sstar.enclosure.lower()) / Interval(2.0)).lower();
@@ -311,7 +305,7 @@ QuantityOptions MainJobQuantityOptions(const Problem& p, const CertifyOptions& o
 PaperResult PaperConstruction::RunDetailed(const Problem& p, const CertifyOptions& o) const {
   const std::optional<Method> method = ParseMethod(o.method);
   if (!method) throw std::invalid_argument("--method must be obc, dia or infc (got '" + o.method + "')");
-  const double t_start = Now();
+  const double t_start = NowSeconds();
   const ProblemDefaults def = p.defaults();
   PaperResult r;
   r.method = *method;
@@ -363,13 +357,13 @@ PaperResult PaperConstruction::RunDetailed(const Problem& p, const CertifyOption
 
   if (RulesOf(r.method).finite_step_a2 && !r.counterexample && r.quantities.wbar.ok() &&
       r.quantities.sstar.ok() && r.quantities.wbar.enclosure.lower() > 0.0) {
-    const double t0 = Now();
+    const double t0 = NowSeconds();
     r.euler_decay = FiniteStepCheck(p, r, o, t_start);
-    r.phase_seconds.emplace_back("A2", Now() - t0);
+    r.phase_seconds.emplace_back("A2", NowSeconds() - t0);
   }
 
   r.certificate = Combine(Findings(r));
-  r.seconds = Now() - t_start;
+  r.seconds = NowSeconds() - t_start;
   return r;
 }
 

@@ -12,6 +12,8 @@
 
 #include "bounds/constructions/paper/paper_construction.h"  // MainJobQuantityOptions
 #include "bounds/decay.h"
+#include "bounds/clock.h"
+#include "bounds/numeric.h"
 
 namespace fbv::bounds {
 
@@ -20,15 +22,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr long kDefaultBoxes = 100000;
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
-IVec PointBox(const Vec& x) {
-  IVec b(x.size());
-  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
-  return b;
-}
 
 Vec Centre(const IVec& X) {
   Vec c(X.size());
@@ -59,11 +53,6 @@ IVec GradientHull(const Problem& p, const IVec& X) {
   return h;
 }
 
-Interval Norm(const IVec& v) {
-  Interval s(0.0);
-  for (int i = 0; i < v.size(); ++i) s += Square(v[i]);
-  return sqrt(s);
-}
 
 /// Inputs tried on a box with centre c: the decay candidates of bounds/quantities.h and OBC's own
 /// choice at c, the best grid point of U for the Euler prediction L(c + delta f(c, u)).
@@ -231,7 +220,7 @@ SublevelEngine::SublevelEngine(const Problem& p, const CertifyOptions& options, 
   setup_.s = qo.s;
   ehat_ = qo.ehat.lower();
   qhat_ = qo.qhat.lower();
-  deadline_ = std::isfinite(o_.budget_seconds) ? Now() + o_.budget_seconds : kInf;
+  deadline_ = std::isfinite(o_.budget_seconds) ? NowSeconds() + o_.budget_seconds : kInf;
 }
 
 BnbOptions SublevelEngine::Bnb(const std::string& label) const {
@@ -240,7 +229,7 @@ BnbOptions SublevelEngine::Bnb(const std::string& label) const {
   bo.abs_tol = 0.0;
   bo.parallel = o_.parallel;
   bo.max_boxes = o_.max_boxes ? *o_.max_boxes : kDefaultBoxes;
-  bo.max_seconds = std::isfinite(deadline_) ? std::max(0.02, deadline_ - Now()) : kInf;
+  bo.max_seconds = std::isfinite(deadline_) ? std::max(0.02, deadline_ - NowSeconds()) : kInf;
   bo.progress = o_.progress;
   bo.progress_label = "sublevel " + label;
   return bo;
@@ -443,7 +432,7 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
                         "L > c + m on R <= |x| <= R + h (proven) and S <= R"));
   F.push_back(CheckLess("C3 margin", c + G * t.rho, cplus, "hypothesis-unmet:C3-margin",
                         "c + LipL (ebar + delta (Mtilde + qbar)) < c + m: every point a step touches lies in K"));
-  const double t_start = Now();
+  const double t_start = NowSeconds();
   const auto finish = [&] {
     const Certificate cert = Combine(F);
     t.certified = cert.verdict == Verdict::kCertified;
@@ -453,7 +442,7 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
     if (std::getenv("FBV_SUBLEVEL_TRACE"))
       std::fprintf(stderr, "sublevel trial delta %.6g ebar %.6g qbar %.6g: %s ell %.4g gamma %.3g, %ld boxes, %.3f s\n",
                    delta.lower(), ebar.lower(), qbar.lower(), t.certified ? "CERTIFIED" : t.reason.c_str(), t.ell,
-                   IsFinite(t.gamma) ? t.gamma.lower() : std::nan(""), t.boxes, Now() - t_start);
+                   IsFinite(t.gamma) ? t.gamma.lower() : std::nan(""), t.boxes, NowSeconds() - t_start);
     return t;
   };
   if (F.back().verdict != Verdict::kCertified) return finish();
@@ -682,7 +671,7 @@ ConstructionResult SublevelConstruction::Run(const Problem& p, const CertifyOpti
 ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const CertifyOptions& o,
                                                          std::vector<TradeoffPoint>* tradeoff) const {
   if (auto msg = o.Validate()) throw std::invalid_argument(*msg);
-  const double t0 = Now();
+  const double t0 = NowSeconds();
   ConstructionResult res;
   res.construction = "sublevel";
   res.method = ParseMethod(o.method).value_or(Method::kObc);
@@ -699,7 +688,7 @@ ConstructionResult SublevelConstruction::RunWithTradeoff(const Problem& p, const
     res.budget.boxes = e.boxes() + boxes_other;
     res.budget.stopped_by = Worse(e.stopped_by(), stop_other);
     res.budget.reproducible = res.budget.stopped_by != BudgetStop::kSeconds;
-    res.seconds = Now() - t0;
+    res.seconds = NowSeconds() - t0;
     return res;
   };
   if (res.method != Method::kObc) {
