@@ -12,9 +12,13 @@
 #include "bounds/errors.h"
 #include "clf/endi_problem.h"
 #include "clf/registry.h"
+#include "tests/test_utilities/problem_texts.h"
 
 namespace fbv::clf {
 namespace {
+
+using test::kPendulum;
+using test::Edit;
 
 using bounds::Interval;
 using bounds::IVec;
@@ -22,26 +26,7 @@ using bounds::Vec;
 
 const std::string kExamples = std::string(FBV_SOURCE_DIR) + "/examples/";
 
-const char* kPendulum = R"(name: pendulum
-state: [x1, x2]
-input: [u]
-input_box: [[-1, 1]]
-parameters: {a: 0.5}
-dynamics:
-  - x2
-  - -a*sin(x1) + u
-clf:
-  expression: x1^2 + x1*x2 + x2^2
-defaults: {S: 1.0, s: 0.4, delta: 0.1}
-)";
 
-/// Replaces the first occurrence of `from` in `text` (which must occur).
-std::string Edit(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 /// Expects loading `text` to throw InputError "bad.yaml:LINE:COL: ..." matching `pattern`
 /// (line/col 0: not checked).

@@ -15,9 +15,13 @@
 #include "clf/expression.h"
 #include "clf/problem_file.h"
 #include "clf/registry.h"
+#include "tests/test_utilities/problem_texts.h"
 
 namespace fbv::clf {
 namespace {
+
+using test::kPendulum;
+using test::Edit;
 
 using bounds::Interval;
 using bounds::IVec;
@@ -25,25 +29,7 @@ using bounds::Vec;
 
 const std::string kExamples = std::string(FBV_SOURCE_DIR) + "/examples/";
 
-const char* kPendulum = R"(name: pendulum
-state: [x1, x2]
-input: [u]
-input_box: [[-1, 1]]
-parameters: {a: 0.5}
-dynamics:
-  - x2
-  - -a*sin(x1) + u
-clf:
-  expression: x1^2 + x1*x2 + x2^2
-defaults: {S: 1.0, s: 0.4, delta: 0.1}
-)";
 
-std::string Edit(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 /// The InputError of loading `text` (fails the test when there is none).
 bounds::InputError ErrorOf(const std::string& text) {

@@ -71,13 +71,14 @@ TEST(CheckSlowQuantitiesTest, BuiltinE5MatchesTheorySection8) {
   ASSERT_TRUE(q.wbar.ok()) << q.wbar.stop;
   EXPECT_GT(q.wbar.enclosure.lower(), 0.0);
   // The reference is the infimum over the exact annulus s*/2 <= |x|; the tool's annulus starts at
-  // sstar.lo/2 (5.8e-7 relative inside s*/2), where w may be smaller. Since the decay bound takes
-  // the exact minimum over U for control-affine f (docs/theory.md 11.1), the upper end is tight
-  // enough to see that difference: measured 9.8e-7 relative below the reference. The slack below
-  // is four times the relative radius gap (plus rounding): the annulus difference, not a tolerance
-  // on the tool.
-  const double radius_gap = 1.0 - q.sstar.enclosure.lower() / 0.06555240367;
-  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694 * (1.0 - 4.0 * radius_gap - 1e-9));
+  // sstar.lo/2 = t s*/2 with t = sstar.lo / s* < 1, where w may be smaller. A proven bound for that
+  // annulus: with a = rho - |phi3| and b = rho (2|phi3| - rho) (docs/theory.md 6.2), a scales like
+  // t and b like t^2 along rays, so w_NI(t phi) = 2 sqrt(t^2 a^2 + t^4 b^2) >= t^2 w_NI(phi) for
+  // t <= 1 and >= w_NI(phi) for t >= 1. Every state of the tool's annulus is t' phi with phi in the
+  // exact annulus and t' >= t, so inf w >= inf w_NI >= t^2 * 0.001073990694 there, and the upper
+  // end (an upper bound of that infimum) may not lie below it.
+  const double t = q.sstar.enclosure.lower() / 0.06555240367;
+  EXPECT_GE(q.wbar.enclosure.upper(), 0.001073990694 * t * t);
   // The certified lower end comes near w_NI's infimum (NiProblem::DecayRateLowerBound: the
   // feedback u = -c/|c| certifies boxes that meet the phi3 axis, where no constant input can).
   EXPECT_GT(q.wbar.enclosure.lower(), 0.9 * 0.001073990694);

@@ -11,25 +11,16 @@
 #include "clf/registry.h"
 #include "reports/svg_radii.h"
 #include "tests/reports/report_test_utilities.h"
+#include "tests/test_utilities/problem_texts.h"
 
 namespace fbv::reports {
 namespace {
 
+using fbv::test::kPendulum;
+
 using test::Count;
 using test::IsWellFormed;
 
-const char* kPendulum = R"(name: pendulum
-state: [x1, x2]
-input: [u]
-input_box: [[-1, 1]]
-parameters: {a: 0.5}
-dynamics:
-  - x2
-  - -a*sin(x1) + u
-clf:
-  expression: x1^2 + x1*x2 + x2^2
-defaults: {S: 1.0, s: 0.4, delta: 0.1}
-)";
 
 void Save(const std::string& name, const std::string& svg) {
   const std::filesystem::path dir = std::filesystem::path(FBV_BINARY_DIR) / "test_output";

@@ -182,16 +182,6 @@ Finding CheckLess(const std::string& check, const Interval& lhs, const Interval&
   return f;
 }
 
-Finding Certified(const std::string& check, const Interval& margin, const std::string& detail) {
-  Finding f;
-  f.check = check;
-  f.verdict = Verdict::kCertified;
-  f.reason.clear();
-  f.margin = margin;
-  f.detail = detail;
-  return f;
-}
-
 Finding Failed(const std::string& check, const std::string& reason, const std::string& detail) {
   Finding f;
   f.check = check;
@@ -428,8 +418,10 @@ SublevelTrial SublevelEngine::Trial(const Interval& delta, const Interval& ebar,
   auto& F = t.findings;
   F.push_back(CheckLessEq("C1 start", Interval(st.Lhat.enclosure.upper()), c, "hypothesis-unmet:C1",
                           "Lhat = sup_{B_S} L <= c (docs/theory.md 10.4)"));
-  F.push_back(Certified("C2 shell", Interval(st.R.enclosure.lower()) - st.S,
-                        "L > c + m on R <= |x| <= R + h (proven) and S <= R"));
+  // The shell itself is proven in Setup (a run without it ends there, hypothesis-unmet:C2-shell);
+  // S <= R is checked here in interval arithmetic, so the finding carries its own margin.
+  F.push_back(CheckLessEq("C2 shell", st.S, Interval(st.R.enclosure.lower()), "hypothesis-unmet:C2-shell",
+                          "L > c + m on R <= |x| <= R + h (proven) and S <= R"));
   F.push_back(CheckLess("C3 margin", c + G * t.rho, cplus, "hypothesis-unmet:C3-margin",
                         "c + LipL (ebar + delta (Mtilde + qbar)) < c + m: every point a step touches lies in K"));
   const double t_start = NowSeconds();
